@@ -6,3 +6,15 @@ tessera_add_test(core_render_test
   SOURCES render/fixture_scene_test.cc
   LIBS tessera_core
   LABELS core)
+tessera_add_test(core_synth_body_test
+  SOURCES synth/body_test.cc synth/scene_test.cc synth/motion_test.cc
+  LIBS tessera_core
+  LABELS core)
+tessera_add_test(core_synth_render_test
+  SOURCES synth/raycast_test.cc synth/sensor_model_test.cc
+  LIBS tessera_core
+  LABELS core)
+tessera_add_test(core_synth_population_test
+  SOURCES synth/population_test.cc synth/annotators_test.cc
+  LIBS tessera_core
+  LABELS core)

@@ -1,0 +1,41 @@
+#pragma once
+
+#include <vector>
+
+#include "core/synth/body.h"
+#include "core/synth/random.h"
+#include "core/synth/scene.h"
+#include "core/types/camera.h"
+
+namespace tessera::synth {
+
+// The rendered frames of a sequence: `frames` poses, `interval_s` apart (a 15 Hz recording
+// subsampled to every 5th frame has interval 5 / 15 s).
+struct SequenceTiming {
+  int frames = 8;
+  double interval_s = 1.0 / 15.0;
+};
+
+// What the sensor sees of the floor, so that motion stays inside the view.
+struct View {
+  Intrinsics intrinsics;
+  CameraToWorld camera_to_world = CameraToWorld::Identity();
+};
+
+// One person's poses in the SRL sequences (the first seed paper, Sec. IV):
+//   1: standing about 2.5 m away, turning clockwise in 45 degree steps (one frame per step);
+//   2: a complex walking pattern (straight stretches, turns, stops) across the view;
+//   3: walking a circle that covers most of the view frustum;
+//   4: close-up interaction at 0.5-1.5 m, stepping back, forth and sideways, reaching towards the
+//      sensor, body cut off at the image border.
+// Walking poses carry a gait phase advancing with the distance walked and arm swing.
+std::vector<BodyPose> PlanSrlSequence(int sequence, const SequenceTiming& timing,
+                                      const View& view, const Room& room, Rng& rng);
+
+// Several people in a CAD-60-like home scene: sitting on the room's chairs and sofas, bending to
+// pick something up, standing next to tall props, walking between them, and gesturing (raised
+// hand, pointing, waving), passing in front of each other. Result: [person][frame].
+std::vector<std::vector<BodyPose>> PlanHomeScene(int persons, const SequenceTiming& timing,
+                                                 const View& view, const Room& room, Rng& rng);
+
+}  // namespace tessera::synth

@@ -1,0 +1,1 @@
+#include "core/synth/sensor_model.h"

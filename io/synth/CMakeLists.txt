@@ -1,0 +1,3 @@
+target_sources(tessera_io PRIVATE
+  synth_config_json.cc
+)

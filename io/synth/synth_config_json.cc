@@ -1,0 +1,1 @@
+#include "io/synth/synth_config_json.h"
