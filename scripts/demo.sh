@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The quick start's first command: installs what is missing, builds, and runs the main job on the
-# bundled sample data. Until the synthetic generator lands, the sample data are small fixture
-# recordings that Tessera writes itself (a TUM-style and a Tessera-format folder).
+# bundled sample data: generates the synthetic `demo` set (sample_data/demo.json: about 40 persons
+# in all four SRL sequences and home scenes), imports its recordings into a project, prints the
+# project summary and renders frames to look at.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -9,15 +10,20 @@ scripts/build.sh release
 tessera=build/release/app/cli/tessera
 out=${TESSERA_DEMO_DIR:-build/demo}
 # Only what an earlier demo wrote is removed, never a folder the user named by mistake.
-rm -rf "$out/recordings" "$out/demo.db" "$out/demo.db-wal" "$out/demo.db-shm" "$out/frame_cloud.png"
+rm -rf "$out/synth" "$out/synth.partial" "$out/demo.db" "$out/demo.db-wal" "$out/demo.db-shm" \
+  "$out"/frame_*.png
 mkdir -p "$out"
 
 "$tessera" --version
-"$tessera" write-fixtures --out "$out/recordings"
+"$tessera" synth --config sample_data/demo.json --out "$out/synth"
 "$tessera" init "$out/demo.db"
-"$tessera" import --project "$out/demo.db" "$out/recordings/tum_fixture" \
-  "$out/recordings/tessera_fixture"
+"$tessera" import --project "$out/demo.db" -q "$out"/synth/recordings/*
 "$tessera" info --project "$out/demo.db"
-"$tessera" render-frame --project "$out/demo.db" --recording 2 --frame 0 --view cloud \
-  --out "$out/frame_cloud.png"
-echo "demo: project and images are in $out"
+home=$("$tessera" info --project "$out/demo.db" --json | /usr/bin/python3 -c '
+import json, sys
+print([r["id"] for r in json.load(sys.stdin)["recordings"] if r["sequence_kind"] == "home"][0])')
+for view in rgb depth cloud; do
+  "$tessera" render-frame --project "$out/demo.db" --recording "$home" --frame 20 --view "$view" \
+    --out "$out/frame_$view.png"
+done
+echo "demo: generated data in $out/synth, project $out/demo.db, frames $out/frame_*.png"

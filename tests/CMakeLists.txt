@@ -21,7 +21,8 @@ target_link_libraries(tessera_test_support PUBLIC GTest::gtest opencv_core)
 # Where the real data and the `tessera` binary are; $TESSERA_SHARED and $TESSERA_BIN override.
 # (Compiled in rather than set per test: gtest_discover_tests splits ENVIRONMENT lists.)
 target_compile_definitions(tessera_test_support PRIVATE
-  TESSERA_SHARED_DIR="${TESSERA_SHARED_DIR}" TESSERA_BIN_DIR="$<TARGET_FILE_DIR:tessera>")
+  TESSERA_SHARED_DIR="${TESSERA_SHARED_DIR}" TESSERA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  TESSERA_BIN_DIR="$<TARGET_FILE_DIR:tessera>")
 tessera_target_warnings(tessera_test_support)
 
 add_subdirectory(core)

@@ -6,6 +6,7 @@ add_executable(tessera
   command_import.cc
   command_frames.cc
   command_fixtures.cc
+  command_synth.cc
   command_help.cc
 )
 add_dependencies(tessera tessera_git_commit)

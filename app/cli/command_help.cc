@@ -18,6 +18,8 @@ const std::vector<CommandHelp>& CommandTable() {
        "tessera relink --recording 1 /data/moved/rgbd_dataset_freiburg1_xyz"},
       {"write-fixtures", "write small TUM and Tessera fixture recordings",
        "tessera write-fixtures --out /tmp/fixtures"},
+      {"synth", "generate synthetic recordings of people with votes",
+       "tessera synth --config sample_data/demo.json --out /tmp/demo_synth --seed 7"},
       {"help", "list every command with an example", "tessera help"},
   };
   return table;

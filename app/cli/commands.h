@@ -14,6 +14,7 @@ void RegisterFrames(CLI::App& app, Context& context);
 void RegisterRenderFrame(CLI::App& app, Context& context);
 void RegisterRelink(CLI::App& app, Context& context);
 void RegisterWriteFixtures(CLI::App& app, Context& context);
+void RegisterSynth(CLI::App& app, Context& context);
 void RegisterHelp(CLI::App& app, Context& context);
 
 }  // namespace tessera::cli

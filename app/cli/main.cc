@@ -1,5 +1,7 @@
 // `tessera`: the command line. Errors follow DESIGN.md: one line `tessera: error: <where>: <what>`
 // on stderr, status 2 for bad input, 1 for internal failure.
+#include <malloc.h>
+
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -36,6 +38,10 @@ int PrintParseError(const CLI::ParseError& e) {
 
 int main(int argc, char** argv) {
   using namespace tessera;
+  // Frame-sized buffers (a few MB each) are allocated and freed per frame. glibc would map and
+  // unmap each one, and touching fresh pages cost a fifth of a synthetic frame's time.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   std::signal(SIGINT, OnInterrupt);
   cli::Context context;
   CLI::App app("Tessera: RGB-D recordings of people to labelled datasets and attribute classifiers",
@@ -51,6 +57,7 @@ int main(int argc, char** argv) {
   cli::RegisterRenderFrame(app, context);
   cli::RegisterRelink(app, context);
   cli::RegisterWriteFixtures(app, context);
+  cli::RegisterSynth(app, context);
   cli::RegisterHelp(app, context);
   try {
     app.parse(argc, argv);

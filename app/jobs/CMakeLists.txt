@@ -4,7 +4,10 @@ add_library(tessera_jobs
   check_frames.cc
   import_job.cc
   render_frame_job.cc
+  synth_job.cc
 )
 target_include_directories(tessera_jobs PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(tessera_jobs PUBLIC tessera_io tessera_core)
 tessera_target_warnings(tessera_jobs)
+target_link_libraries(tessera_jobs PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(tessera_jobs tessera_git_commit)

@@ -3,15 +3,14 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
-#include <numbers>
+
+#include "core/synth/sensor.h"
 
 namespace tessera {
 namespace {
 
 constexpr double kNoHit = std::numeric_limits<double>::infinity();
 constexpr double kHeadRadiusFraction = 0.065;  // of the stature, roughly an adult head
-
-double Radians(double deg) { return deg * std::numbers::pi / 180.0; }
 
 struct Ray {
   Eigen::Vector3d origin;
@@ -110,18 +109,7 @@ PersonObservation Observe(const FixturePerson& p) {
 }  // namespace
 
 CameraToWorld FixtureCamera::Pose() const {
-  // Camera axes in the world at zero tilt: x right = -y, y down = -z, z forward = +x.
-  Eigen::Matrix3d level;
-  level << 0, 0, 1, -1, 0, 0, 0, -1, 0;
-  // In the camera frame: a positive turn about x lifts z towards -y (up), so looking down is a
-  // negative one; roll turns about the optical axis.
-  const Eigen::Matrix3d tilt = (Eigen::AngleAxisd(-Radians(pitch_deg), Eigen::Vector3d::UnitX()) *
-                                Eigen::AngleAxisd(Radians(roll_deg), Eigen::Vector3d::UnitZ()))
-                                   .toRotationMatrix();
-  CameraToWorld pose = CameraToWorld::Identity();
-  pose.topLeftCorner<3, 3>() = level * tilt;
-  pose.topRightCorner<3, 1>() = Eigen::Vector3d(0.0, 0.0, height);
-  return pose;
+  return synth::MountPose({height, pitch_deg, roll_deg});
 }
 
 FixtureFrame RenderFixtureFrame(const FixtureCamera& camera,

@@ -1,1 +1,47 @@
 #include "core/synth/annotators.h"
+
+#include <string_view>
+
+#include "core/synth/random.h"
+
+namespace tessera::synth {
+namespace {
+
+// Seeds are keyed by names, not positions, so adding a person or an annotator leaves every other
+// vote as it was.
+uint64_t Fnv1a(std::string_view text) {
+  uint64_t h = 0xCBF29CE484222325ull;
+  for (const char c : text) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001B3ull;
+  }
+  return h;
+}
+
+std::string Vote(int truth, bool ambiguous, const AnnotatorOptions& o, Rng& rng) {
+  const double unsure = ambiguous ? o.ambiguous_unsure : o.clear_unsure;
+  const double error = ambiguous ? o.ambiguous_error : o.clear_error;
+  const double u = rng.Uniform();
+  if (u < unsure) return "unsure";
+  const bool yes = (truth == 1) != (u < unsure + error);
+  return yes ? "yes" : "no";
+}
+
+}  // namespace
+
+std::vector<SimulatedVote> SimulateVotes(const std::vector<PersonSpec>& persons,
+                                         const AnnotatorOptions& options, uint64_t seed) {
+  std::vector<SimulatedVote> votes;
+  for (const std::string& annotator : options.names) {
+    for (const PersonSpec& person : persons) {
+      for (const auto& [attribute, truth] : person.attributes) {
+        Rng rng(SeedFor(seed, {Fnv1a(annotator), Fnv1a(person.code), Fnv1a(attribute)}));
+        const bool ambiguous = person.ambiguous.count(attribute) > 0;
+        votes.push_back({annotator, person.code, attribute, Vote(truth, ambiguous, options, rng)});
+      }
+    }
+  }
+  return votes;
+}
+
+}  // namespace tessera::synth

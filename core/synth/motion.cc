@@ -1,1 +1,223 @@
 #include "core/synth/motion.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "core/synth/body_internal.h"
+
+namespace tessera::synth {
+namespace {
+
+using internal::Deg;
+using internal::FloorView;
+using internal::kPi;
+using V2 = Eigen::Vector2d;
+
+constexpr double kDt = 1.0 / 30.0;  // simulation step; frames are sampled from it
+
+double WrapAngle(double a) { return std::remainder(a, 2.0 * kPi); }
+double FacingSensor(const V2& p) { return std::atan2(-p.y(), -p.x()); }
+V2 Dir(double a) { return {std::cos(a), std::sin(a)}; }
+
+// Gait phase per metre: one cycle is two steps of 0.7 m at 1.75 m stature.
+double PhasePerMetre(const SequenceTiming& t) {
+  return kPi / (0.7 * std::clamp(t.stature, 0.5, 2.4) / 1.75);
+}
+
+// A walker heading for a target: turns on the spot when the target is far off its heading,
+// otherwise walks, slowing in curves; gait phase follows the distance walked.
+struct Walker {
+  BodyPose pose;
+  double speed = 1.2;
+  double phase_per_metre = kPi / 0.7;
+  bool face_sensor = false;  // close-up stepping: the body keeps facing the sensor
+
+  // Returns true once at the target.
+  bool StepTowards(const V2& target, double dt) {
+    const V2 to = target - pose.position;
+    const double dist = to.norm();
+    double moved = 0.0;
+    if (dist > 0.03) {
+      const double want = face_sensor ? FacingSensor(pose.position) : std::atan2(to.y(), to.x());
+      const double err = WrapAngle(want - pose.heading_rad);
+      pose.heading_rad += std::clamp(err, -2.5 * dt, 2.5 * dt);
+      const double align = face_sensor ? 1.0 : std::cos(std::min(std::abs(err), Deg(89.0)));
+      const double v = std::abs(err) > Deg(60.0) && !face_sensor ? 0.0 : speed * align * align;
+      moved = std::min(dist, v * dt);
+      pose.position += moved * to / dist;
+    }
+    pose.gait_phase = std::fmod(pose.gait_phase + moved * phase_per_metre, 2.0 * kPi);
+    const double target_stride = std::clamp(moved / dt / 1.2, 0.0, 1.0);
+    pose.stride += std::clamp(target_stride - pose.stride, -4.0 * dt, 4.0 * dt);
+    return dist <= 0.03;
+  }
+
+  void Idle(double dt) { pose.stride = std::max(0.0, pose.stride - 4.0 * dt); }
+};
+
+std::vector<BodyPose> Sequence1(const SequenceTiming& t, const FloorView& fv, Rng& rng) {
+  V2 p(2.5, 0.0);
+  for (int i = 0; i < 100; ++i) {
+    const double d = rng.Uniform(2.3, 2.7);
+    const double b = rng.Uniform(-0.06, 0.06);
+    p = d * Dir(b);
+    if (fv.Free(p, 0.4) && fv.InView(p, 0.4)) break;
+  }
+  const double start = Deg(45.0) * rng.Index(8) + Deg(rng.Uniform(-4.0, 4.0));
+  std::vector<BodyPose> poses;
+  for (int k = 0; k < t.frames; ++k) {
+    BodyPose pose;
+    pose.position = p + V2(rng.Uniform(-0.01, 0.01), rng.Uniform(-0.01, 0.01));
+    // Clockwise seen from above: the counter-clockwise orientation decreases.
+    pose.heading_rad = WrapAngle(FacingSensor(p) + start - Deg(45.0) * k);
+    poses.push_back(pose);
+  }
+  return poses;
+}
+
+// Complex walking: straight stretches between random waypoints, turns on the spot, stops and
+// reversals, all on the visible floor.
+std::vector<BodyPose> Sequence2(const SequenceTiming& t, const FloorView& fv, Rng& rng) {
+  const double dmin = std::clamp(fv.FeetVisibleFrom(), 1.0, 1.8);
+  const double dmax = 4.5;
+  const double margin = 0.35;
+  Walker w;
+  w.speed = rng.Uniform(1.0, 1.4);
+  w.phase_per_metre = PhasePerMetre(t);
+  w.pose.position = fv.Draw(rng, dmin, dmax, margin, V2(2.5, 0.0));
+  w.pose.heading_rad = rng.Uniform(-kPi, kPi);
+  w.pose.gait_phase = rng.Uniform(0.0, 2.0 * kPi);
+  V2 target = w.pose.position;
+  double pause = 0.0;
+  std::vector<BodyPose> poses;
+  const double total = t.frames * t.interval_s;
+  double next_frame = 0.0;
+  for (double time = 0.0; static_cast<int>(poses.size()) < t.frames; time += kDt) {
+    while (static_cast<int>(poses.size()) < t.frames && next_frame <= time + 1e-9) {
+      poses.push_back(w.pose);
+      next_frame += t.interval_s;
+    }
+    if (pause > 0.0) {
+      pause -= kDt;
+      w.Idle(kDt);
+      continue;
+    }
+    if (w.StepTowards(target, kDt)) {
+      if (time > 0.0 && rng.Bernoulli(0.3)) pause = rng.Uniform(0.4, 1.5);
+      for (int i = 0; i < 60; ++i) {
+        const V2 c = fv.Draw(rng, dmin, dmax, margin, w.pose.position);
+        if ((c - w.pose.position).norm() > 1.0 &&
+            fv.SegmentUsable(w.pose.position, c, dmin, dmax, 0.2)) {
+          target = c;
+          break;
+        }
+      }
+    }
+    if (time > total + 60.0) break;
+  }
+  return poses;
+}
+
+std::vector<BodyPose> Sequence3(const SequenceTiming& t, const FloorView& fv, Rng& rng) {
+  const double half_fov = std::min(fv.LeftBearing(), -fv.RightBearing());
+  V2 centre(2.75, 0.0);
+  double radius = 1.0;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    centre = V2(rng.Uniform(2.5, 3.0), rng.Uniform(-0.1, 0.1));
+    const double r_max = std::min(1.6, centre.norm() * std::sin(half_fov) - 0.3);
+    radius = r_max < 1.0 ? std::max(0.5, r_max) : rng.Uniform(1.0, r_max);
+    bool ok = true;
+    for (int i = 0; i < 36 && ok; ++i) {
+      const V2 p = centre + radius * Dir(i * kPi / 18.0);
+      ok = fv.Free(p, 0.35) && fv.InView(p, 0.25);
+    }
+    if (ok) break;
+  }
+  const double speed = rng.Uniform(0.9, 1.2);
+  const double direction = rng.Bernoulli(0.5) ? 1.0 : -1.0;
+  const double start = rng.Uniform(0.0, 2.0 * kPi);
+  const double phase0 = rng.Uniform(0.0, 2.0 * kPi);
+  std::vector<BodyPose> poses;
+  for (int k = 0; k < t.frames; ++k) {
+    const double s = speed * k * t.interval_s;
+    const double a = start + direction * s / radius;
+    BodyPose pose;
+    pose.position = centre + radius * Dir(a);
+    pose.heading_rad = WrapAngle(a + direction * 0.5 * kPi);
+    pose.stride = 1.0;
+    pose.gait_phase = std::fmod(phase0 + s * PhasePerMetre(t), 2.0 * kPi);
+    poses.push_back(pose);
+  }
+  return poses;
+}
+
+// Close-up interaction: small steps back, forth and sideways while facing the sensor, pausing to
+// reach towards it.
+std::vector<BodyPose> Sequence4(const SequenceTiming& t, const FloorView& fv, Rng& rng) {
+  const double dmin = 0.6, dmax = 1.4, margin = 0.12;
+  Walker w;
+  w.face_sensor = true;
+  w.speed = rng.Uniform(0.35, 0.6);
+  w.phase_per_metre = PhasePerMetre(t);
+  w.pose.position = fv.Draw(rng, dmin, dmax, margin, V2(1.0, 0.0));
+  w.pose.heading_rad = FacingSensor(w.pose.position);
+  V2 target = w.pose.position;
+  double pause = 0.0;
+  const bool right = rng.Bernoulli(0.8);
+  std::vector<BodyPose> poses;
+  double next_frame = 0.0;
+  for (double time = 0.0; static_cast<int>(poses.size()) < t.frames; time += kDt) {
+    while (static_cast<int>(poses.size()) < t.frames && next_frame <= time + 1e-9) {
+      BodyPose p = w.pose;
+      p.stride = std::min(p.stride, 0.45);
+      poses.push_back(p);
+      next_frame += t.interval_s;
+    }
+    if (pause > 0.0) {
+      pause -= kDt;
+      w.Idle(kDt);
+      if (pause <= 0.0) w.pose.gesture = Gesture::kNone;
+      continue;
+    }
+    if (w.StepTowards(target, kDt)) {
+      pause = rng.Uniform(0.3, 1.5);
+      if (rng.Bernoulli(0.4)) {
+        w.pose.gesture = Gesture::kPoint;
+        w.pose.gesture_right = right;
+        pause += 1.0;
+      }
+      const V2 c = fv.Draw(rng, dmin, dmax, margin, w.pose.position);
+      // Steps, not walks: at most 0.6 m at a time.
+      const V2 step = c - w.pose.position;
+      target = w.pose.position + step * std::min(1.0, 0.6 / std::max(step.norm(), 1e-6));
+      if (!fv.Usable(target, dmin, dmax, margin)) target = w.pose.position;
+    }
+    // A stand-in for a heading jitter: people do not face the sensor exactly.
+    w.pose.heading_rad = FacingSensor(w.pose.position) + Deg(8.0) * std::sin(0.7 * time);
+  }
+  return poses;
+}
+
+}  // namespace
+
+std::vector<BodyPose> PlanSrlSequence(int sequence, const SequenceTiming& timing, const View& view,
+                                      const Room& room, Rng& rng) {
+  const FloorView fv(view, room);
+  switch (sequence) {
+    case 1:
+      return Sequence1(timing, fv, rng);
+    case 2:
+      return Sequence2(timing, fv, rng);
+    case 3:
+      return Sequence3(timing, fv, rng);
+    case 4:
+      return Sequence4(timing, fv, rng);
+    default:
+      throw std::invalid_argument("SRL sequences are numbered 1 to 4, not " +
+                                  std::to_string(sequence));
+  }
+}
+
+}  // namespace tessera::synth

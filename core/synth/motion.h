@@ -14,6 +14,8 @@ namespace tessera::synth {
 struct SequenceTiming {
   int frames = 8;
   double interval_s = 1.0 / 15.0;
+  // Of the walker: the step length (0.7 m at 1.75 m, one gait cycle = two steps) scales with it.
+  double stature = 1.75;
 };
 
 // What the sensor sees of the floor, so that motion stays inside the view.
@@ -29,8 +31,8 @@ struct View {
 //   4: close-up interaction at 0.5-1.5 m, stepping back, forth and sideways, reaching towards the
 //      sensor, body cut off at the image border.
 // Walking poses carry a gait phase advancing with the distance walked and arm swing.
-std::vector<BodyPose> PlanSrlSequence(int sequence, const SequenceTiming& timing,
-                                      const View& view, const Room& room, Rng& rng);
+std::vector<BodyPose> PlanSrlSequence(int sequence, const SequenceTiming& timing, const View& view,
+                                      const Room& room, Rng& rng);
 
 // Several people in a CAD-60-like home scene: sitting on the room's chairs and sofas, bending to
 // pick something up, standing next to tall props, walking between them, and gesturing (raised

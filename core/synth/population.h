@@ -12,7 +12,8 @@ namespace tessera::synth {
 // Joint distribution of the binary attributes: one weight per combination that occurs (the counts
 // of the real SRL labels, DESIGN.md's names). `pattern` has one '0'/'1' per attribute, in order.
 struct AttributeTable {
-  std::vector<std::string> attributes;  // e.g. gender, long_hair, long_sleeves, long_trousers, jacket
+  std::vector<std::string>
+      attributes;  // e.g. gender, long_hair, long_sleeves, long_trousers, jacket
   struct Cell {
     std::string pattern;
     double weight = 0.0;
@@ -39,6 +40,9 @@ struct Ambiguity {
   double medium_hair = 0.12;
   double three_quarter_trousers = 0.08;
   double cardigan = 0.10;
+  // Added: share of women without long trousers who wear an ankle-length skirt (label 0, legs
+  // covered like the positive class).
+  double long_skirt = 0.05;
 };
 
 struct PopulationOptions {
@@ -52,8 +56,8 @@ struct PopulationOptions {
   std::vector<double> age_weights;
   std::array<double, 2> glasses{0.07, 0.41};  // P(glasses) for female, male
   std::array<double, 2> hat{0.0, 0.044};
-  double black_hair = 0.45;                    // share of persons with black hair
-  double skin_like_clothes = 0.08;             // share of bottoms/tops in skin-like tones
+  double black_hair = 0.45;         // share of persons with black hair
+  double skin_like_clothes = 0.08;  // share of bottoms/tops in skin-like tones
 };
 
 // Draws the persons: attributes jointly from the table, body shape from the sex's anthropometry,

@@ -1,1 +1,63 @@
 #include "core/synth/sensor.h"
+
+#include <Eigen/Geometry>
+#include <numbers>
+
+namespace tessera::synth {
+namespace {
+
+double Radians(double degrees) { return degrees * std::numbers::pi / 180.0; }
+
+// Principal point at the image centre in the pixel-centre convention (DESIGN.md): the optical
+// axis passes between the two middle columns of an even-width image, as for KinectV1Intrinsics.
+Intrinsics CentredIntrinsics(int width, int height, double focal) {
+  return {width, height, focal, focal, (width - 1) / 2.0, (height - 1) / 2.0};
+}
+
+}  // namespace
+
+SensorSpec KinectV2() {
+  SensorSpec s;
+  s.name = "kinect_v2";
+  s.intrinsics = CentredIntrinsics(512, 424, 365.0);
+  s.min_range = 0.5;
+  s.max_range = 4.5;
+  // The Nguyen et al. axial model was measured on the v1; it is kept for the v2 so that both
+  // presets are on the same footing (the generator's consumers compare them), see sensor.h.
+  s.lateral_sigma_px = 0.7;
+  s.disparity_quantisation = false;  // time of flight: depth itself is quantised to 1 mm
+  s.disparity_q = 0.0;
+  return s;
+}
+
+SensorSpec KinectV1() {
+  SensorSpec s;
+  s.name = "kinect_v1";
+  s.intrinsics = CentredIntrinsics(640, 480, 525.0);
+  s.min_range = 0.5;
+  s.max_range = 4.5;
+  s.lateral_sigma_px = 0.8;
+  // z = f b / d with disparity d measured in 1/8 pixel: dz = z^2 / (f b) * (1/8), so the step
+  // per metre^2 is 1 / (8 * 525 * 0.075 m) = 3.17e-3 m^-1 (3.2 mm at 1 m, 5 cm at 4 m).
+  s.disparity_quantisation = true;
+  s.disparity_q = 1.0 / (8.0 * 525.0 * 0.075);
+  return s;
+}
+
+CameraToWorld MountPose(const SensorMount& mount) {
+  // Camera axes in the world when level: x right = -y, y down = -z, z forward = +x.
+  Eigen::Matrix3d level;
+  level << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  // A positive turn about the camera's x axis lifts z towards -y (up), so looking down is a
+  // negative one; roll turns about the optical axis (same as FixtureCamera::Pose).
+  const Eigen::Matrix3d tilt =
+      (Eigen::AngleAxisd(-Radians(mount.pitch_deg), Eigen::Vector3d::UnitX()) *
+       Eigen::AngleAxisd(Radians(mount.roll_deg), Eigen::Vector3d::UnitZ()))
+          .toRotationMatrix();
+  CameraToWorld pose = CameraToWorld::Identity();
+  pose.topLeftCorner<3, 3>() = level * tilt;
+  pose.topRightCorner<3, 1>() = Eigen::Vector3d(0.0, 0.0, mount.height);
+  return pose;
+}
+
+}  // namespace tessera::synth

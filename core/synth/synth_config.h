@@ -20,6 +20,12 @@ struct SequenceOptions {
   int step = 1;
 };
 
+// Sequence 1: one frame per 45 degree step; 2-4: about 100 frames of a 15 Hz recording, every 5th
+// kept (the first seed paper subsamples them by 5, Sec. V).
+inline std::array<SequenceOptions, 4> DefaultSrlSequences() {
+  return {{{true, 8, 15.0, 1}, {true, 100, 15.0, 5}, {true, 100, 15.0, 5}, {true, 100, 15.0, 5}}};
+}
+
 // CAD-60-like home scenes with several people and furniture.
 struct HomeSceneOptions {
   int recordings = 0;
@@ -34,19 +40,19 @@ struct HomeSceneOptions {
 struct MountRange {
   double height_min = 0.8, height_max = 1.8;
   double pitch_min_deg = -15.0, pitch_max_deg = 15.0;  // positive = looking down
-  double roll_max_deg = 3.0;                            // |roll| up to this
+  double roll_max_deg = 3.0;                           // |roll| up to this
 };
 
 // A whole `tessera synth` run (schemas/synth_config.schema.json; sample_data/*.json).
 struct SynthConfig {
-  std::string dataset;      // recording.json's `dataset`
+  std::string dataset;  // recording.json's `dataset`
   std::string description;
-  uint64_t seed = 1;        // `--seed` overrides
+  uint64_t seed = 1;  // `--seed` overrides
   PopulationOptions population;
   AnnotatorOptions annotators;
   SensorSpec sensor = KinectV2();  // a preset with any overrides of the config applied
   MountRange mount;
-  std::array<SequenceOptions, 4> srl_sequences;  // sequences 1-4
+  std::array<SequenceOptions, 4> srl_sequences = DefaultSrlSequences();  // sequences 1-4
   int distractors = 1;  // person-sized props in the SRL sequences' rooms
   HomeSceneOptions home;
   bool srl_layout = false;  // also write the SRL dataset layout (crops, poses, groundtruth.txt)

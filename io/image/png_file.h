@@ -12,4 +12,11 @@ namespace tessera {
 // not a PNG, or corrupt.
 cv::Mat ReadPng(const std::filesystem::path& path);
 
+// Encodes through libpng with one cheap filter instead of OpenCV's adaptive choice, which costs
+// more than the rest of a synthetic frame. CV_8UC1, CV_8UC3 or CV_16UC1; channels in the Mat's
+// order (R G B for colour: no conversion to OpenCV's B G R). `compression_level` 0-9: 0 stores,
+// 1 is the fast run-length mode, 2-9 are zlib's levels.
+// InputError naming the file when it cannot be written or the Mat is of another type.
+void WritePng(const std::filesystem::path& path, const cv::Mat& image, int compression_level);
+
 }  // namespace tessera

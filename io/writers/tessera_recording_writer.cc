@@ -6,6 +6,7 @@
 
 #include "core/util/error.h"
 #include "io/files/output_file.h"
+#include "io/image/png_file.h"
 #include "io/readers/tessera_ground_truth.h"
 
 namespace tessera {
@@ -14,6 +15,7 @@ using nlohmann::json;
 namespace {
 
 constexpr int kFormatVersion = 1;
+constexpr int kPngLevel = 1;
 
 json Vector(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -105,9 +107,10 @@ void TesseraRecordingWriter::AddFrame(long index, double timestamp, const cv::Ma
                                       const cv::Mat& depth, const cv::Mat& mask,
                                       const std::vector<PersonObservation>& persons) {
   const std::string name = tessera_format::FrameFileName(index);
-  if (!rgb.empty()) WriteImage(partial_ / "rgb" / name, rgb);
-  WriteImage(partial_ / "depth" / name, EncodeDepth(depth, 1000.0));
-  if (!mask.empty()) WriteImage(partial_ / "masks" / name, mask);
+  // libpng's fast mode: OpenCV's encoder costs more than rendering a synthetic frame.
+  if (!rgb.empty()) WritePng(partial_ / "rgb" / name, rgb, kPngLevel);
+  WritePng(partial_ / "depth" / name, EncodeDepth(depth, 1000.0), kPngLevel);
+  if (!mask.empty()) WritePng(partial_ / "masks" / name, mask, kPngLevel);
   json observed = json::array();
   for (const auto& p : persons) observed.push_back(ObservationJson(header_, p));
   ground_truth_ << json{{"frame", index}, {"timestamp", timestamp}, {"persons", observed}}.dump()

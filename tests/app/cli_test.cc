@@ -254,5 +254,28 @@ TEST_F(CliTest, RelinkMovesTheRootAndRefusesAWrongFolder) {
   EXPECT_EQ(render.status, 0) << render.err;
 }
 
+TEST(CliSynth, PersonsOnlyRunPrintsASummary) {
+  TempDir dir;
+  const CliRun run = RunTessera("synth --config '" + SourcePath("sample_data/tiny.json").string() +
+                                "' --out '" + (dir / "out").string() + "' --persons-only");
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.out.find("4 persons of 3 subjects"), std::string::npos) << run.out;
+  EXPECT_TRUE(fs::exists(dir / "out" / "votes.csv"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "srl" / "groundtruth.txt"));
+}
+
+TEST(CliSynth, BadConfigIsOneLineNamingTheFileAndMember) {
+  TempDir dir;
+  ExpectInputError(RunTessera("synth --config '" + (dir / "none.json").string() + "' --out '" +
+                              (dir / "out").string() + "'"),
+                   "none.json");
+  WriteFileBytes(dir / "bad.json", "{\"dataset\": \"x\", \"seed\": -3,");
+  ExpectInputError(RunTessera("synth --config '" + (dir / "bad.json").string() + "' --out '" +
+                              (dir / "out").string() + "'"),
+                   "bad.json");
+  ExpectInputError(RunTessera("synth --out '" + (dir / "out").string() + "'"), "--config");
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
 }  // namespace
 }  // namespace tessera::testing

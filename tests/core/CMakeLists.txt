@@ -18,3 +18,7 @@ tessera_add_test(core_synth_population_test
   SOURCES synth/population_test.cc synth/annotators_test.cc
   LIBS tessera_core
   LABELS core)
+tessera_add_test(core_synth_recording_test
+  SOURCES synth/synth_recording_test.cc
+  LIBS tessera_core
+  LABELS core)

@@ -34,6 +34,10 @@ std::filesystem::path RealDataPath(const std::string& relative) {
   return path;
 }
 
+std::filesystem::path SourcePath(const std::string& relative) {
+  return std::filesystem::path(TESSERA_SOURCE_DIR) / relative;
+}
+
 std::filesystem::path TesseraBinDir() {
   if (const char* env = std::getenv("TESSERA_BIN")) return env;
   return TESSERA_BIN_DIR;

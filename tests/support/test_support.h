@@ -22,6 +22,9 @@ class TempDir {
 // ../shared/realdata/<relative>, or an empty path when the folder is absent (tests then skip).
 std::filesystem::path RealDataPath(const std::string& relative);
 
+// A file of the source tree, e.g. SourcePath("sample_data/tiny.json").
+std::filesystem::path SourcePath(const std::string& relative);
+
 // The folder holding the `tessera` binary of this build ($TESSERA_BIN overrides).
 std::filesystem::path TesseraBinDir();
 

@@ -1,1 +1,200 @@
+#include "core/synth/motion.h"
+
 #include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <numbers>
+
+namespace tessera::synth {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+View LevelView(double height, double pitch_deg = 0.0) {
+  View v;
+  v.intrinsics = {512, 424, 365.0, 365.0, 255.5, 211.5};
+  Eigen::Matrix3d level;
+  level << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  v.camera_to_world.topLeftCorner<3, 3>() =
+      level * Eigen::AngleAxisd(-pitch_deg * kPi / 180.0, Eigen::Vector3d::UnitX()).matrix();
+  v.camera_to_world(2, 3) = height;
+  return v;
+}
+
+// Half the horizontal field of view of the level sensor above.
+double HalfFov() { return std::atan2(256.0, 365.0); }
+
+Room TestRoom(uint64_t seed, bool home = false) {
+  Rng rng(seed);
+  RoomOptions o;
+  o.home = home;
+  o.distractors = 2;
+  return DrawRoom(o, rng);
+}
+
+double Bearing(const Eigen::Vector2d& p) { return std::atan2(p.y(), p.x()); }
+double Wrap(double a) { return std::remainder(a, 2.0 * kPi); }
+
+void ExpectInViewAndRoom(const std::vector<BodyPose>& poses, const Room& room) {
+  for (const BodyPose& p : poses) {
+    EXPECT_LT(std::abs(Bearing(p.position)), HalfFov()) << p.position.transpose();
+    EXPECT_LT(p.position.x(), room.back_wall_x - 0.3);
+    EXPECT_LT(std::abs(p.position.y()), room.half_width - 0.3);
+    for (const Prop& prop : room.props) EXPECT_GT(FootprintDistance(prop, p.position), 0.2);
+  }
+}
+
+TEST(Motion, Sequence1TurnsClockwiseIn45DegreeStepsAt2_5m) {
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    Rng rng(seed);
+    const Room room = TestRoom(seed);
+    const auto poses = PlanSrlSequence(1, SequenceTiming{}, LevelView(1.2), room, rng);
+    ASSERT_EQ(poses.size(), 8u);
+    for (size_t k = 0; k < poses.size(); ++k) {
+      const double d = poses[k].position.norm();
+      EXPECT_GE(d, 2.28);
+      EXPECT_LE(d, 2.72);
+      EXPECT_LT(std::abs(Bearing(poses[k].position)), 0.1);
+      EXPECT_EQ(poses[k].stride, 0.0);
+      if (k == 0) continue;
+      EXPECT_NEAR(Wrap(poses[k].heading_rad - poses[k - 1].heading_rad), -kPi / 4.0, 0.02);
+    }
+  }
+}
+
+TEST(Motion, Sequence3WalksACircleTangentially) {
+  Rng rng(3);
+  SequenceTiming t{90, 1.0 / 15.0};
+  const auto poses = PlanSrlSequence(3, t, LevelView(1.2), TestRoom(3), rng);
+  ASSERT_EQ(poses.size(), 90u);
+  // Circumcentre of three frames; all others on the same circle.
+  const Eigen::Vector2d a = poses[0].position, b = poses[30].position, c = poses[60].position;
+  const double d =
+      2.0 * (a.x() * (b.y() - c.y()) + b.x() * (c.y() - a.y()) + c.x() * (a.y() - b.y()));
+  const Eigen::Vector2d centre(
+      (a.squaredNorm() * (b.y() - c.y()) + b.squaredNorm() * (c.y() - a.y()) +
+       c.squaredNorm() * (a.y() - b.y())) /
+          d,
+      (a.squaredNorm() * (c.x() - b.x()) + b.squaredNorm() * (a.x() - c.x()) +
+       c.squaredNorm() * (b.x() - a.x())) /
+          d);
+  const double r = (a - centre).norm();
+  EXPECT_GT(r, 0.9);
+  EXPECT_LT(r, 1.65);
+  EXPECT_GT(centre.x(), 2.4);
+  EXPECT_LT(centre.x(), 3.1);
+  for (const BodyPose& p : poses) {
+    EXPECT_NEAR((p.position - centre).norm(), r, 0.01);
+    const Eigen::Vector2d heading(std::cos(p.heading_rad), std::sin(p.heading_rad));
+    EXPECT_NEAR(heading.dot((p.position - centre) / r), 0.0, 0.01);
+    EXPECT_EQ(p.stride, 1.0);
+  }
+}
+
+TEST(Motion, Sequence4StaysClose) {
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    Rng rng(seed);
+    SequenceTiming t{200, 1.0 / 15.0};
+    const auto poses = PlanSrlSequence(4, t, LevelView(1.0), TestRoom(seed), rng);
+    ASSERT_EQ(poses.size(), 200u);
+    double moved = 0.0;
+    for (size_t k = 0; k < poses.size(); ++k) {
+      EXPECT_GE(poses[k].position.norm(), 0.5);
+      EXPECT_LE(poses[k].position.norm(), 1.5);
+      const double facing = std::atan2(-poses[k].position.y(), -poses[k].position.x());
+      EXPECT_LT(std::abs(Wrap(poses[k].heading_rad - facing)), 0.3);
+      if (k > 0) moved += (poses[k].position - poses[k - 1].position).norm();
+    }
+    EXPECT_GT(moved, 1.0) << seed;
+  }
+}
+
+TEST(Motion, AllSequencesStayInTheFieldOfViewAndTheRoom) {
+  for (uint64_t seed = 1; seed <= 4; ++seed) {
+    for (int seq = 1; seq <= 4; ++seq) {
+      for (const double pitch : {0.0, 12.0}) {
+        Rng rng(seed * 10 + static_cast<uint64_t>(seq));
+        const Room room = TestRoom(seed);
+        SequenceTiming t{seq == 1 ? 8 : 150, 1.0 / 15.0};
+        SCOPED_TRACE(testing::Message() << "seed " << seed << " seq " << seq << " pitch " << pitch);
+        ExpectInViewAndRoom(PlanSrlSequence(seq, t, LevelView(1.2, pitch), room, rng), room);
+      }
+    }
+  }
+}
+
+TEST(Motion, Sequence2WalksAtWalkingSpeedWithGaitFollowingDistance) {
+  Rng rng(5);
+  SequenceTiming t{300, 1.0 / 15.0};
+  const auto poses = PlanSrlSequence(2, t, LevelView(1.2), TestRoom(5), rng);
+  double path = 0.0, max_speed = 0.0;
+  for (size_t k = 1; k < poses.size(); ++k) {
+    const double step = (poses[k].position - poses[k - 1].position).norm();
+    path += step;
+    max_speed = std::max(max_speed, step / t.interval_s);
+    const double dphase = std::remainder(poses[k].gait_phase - poses[k - 1].gait_phase, 2.0 * kPi);
+    EXPECT_NEAR(dphase, step * kPi / 0.7, 1e-6);
+    EXPECT_GE(poses[k].position.norm(), 0.95);
+    EXPECT_LE(poses[k].position.norm(), 4.55);
+  }
+  EXPECT_LT(max_speed, 1.45);
+  EXPECT_GT(path / (t.frames * t.interval_s), 0.5);
+}
+
+TEST(Motion, SameSeedSamePoses) {
+  for (int seq = 1; seq <= 4; ++seq) {
+    Rng a(42), b(42);
+    const Room room = TestRoom(9);
+    SequenceTiming t{60, 1.0 / 15.0};
+    const auto pa = PlanSrlSequence(seq, t, LevelView(1.2), room, a);
+    const auto pb = PlanSrlSequence(seq, t, LevelView(1.2), room, b);
+    ASSERT_EQ(pa.size(), pb.size());
+    for (size_t k = 0; k < pa.size(); ++k) {
+      EXPECT_EQ(pa[k].position, pb[k].position);
+      EXPECT_EQ(pa[k].heading_rad, pb[k].heading_rad);
+      EXPECT_EQ(pa[k].gait_phase, pb[k].gait_phase);
+    }
+  }
+}
+
+TEST(Motion, UnknownSequenceIsRefused) {
+  Rng rng(1);
+  EXPECT_THROW(PlanSrlSequence(5, SequenceTiming{}, LevelView(1.2), TestRoom(1), rng),
+               std::invalid_argument);
+}
+
+TEST(Motion, HomeScenePeopleKeepApartSitAndGesture) {
+  int sat = 0, gestured = 0, bent = 0;
+  for (uint64_t seed = 1; seed <= 6; ++seed) {
+    Rng rng(seed);
+    const Room room = TestRoom(seed, true);
+    SequenceTiming t{450, 1.0 / 15.0};
+    const auto plan = PlanHomeScene(3, t, LevelView(1.4, 8.0), room, rng);
+    ASSERT_EQ(plan.size(), 3u);
+    for (const auto& person : plan) ASSERT_EQ(person.size(), 450u);
+    for (size_t k = 0; k < 450; ++k) {
+      for (size_t i = 0; i < 3; ++i) {
+        const BodyPose& p = plan[i][k];
+        sat += p.sit >= 1.0;
+        gestured += p.gesture != Gesture::kNone;
+        bent += p.bend > 0.5;
+        EXPECT_LT(p.position.x(), room.back_wall_x);
+        EXPECT_LT(std::abs(p.position.y()), room.half_width);
+        if (p.sit == 0.0) {
+          for (const Prop& prop : room.props) EXPECT_GT(FootprintDistance(prop, p.position), -0.01);
+        }
+        for (size_t j = i + 1; j < 3; ++j) {
+          EXPECT_GT((p.position - plan[j][k].position).norm(), 0.4)
+              << "seed " << seed << " frame " << k;
+        }
+      }
+    }
+  }
+  EXPECT_GT(sat, 0);
+  EXPECT_GT(gestured, 0);
+  EXPECT_GT(bent, 0);
+}
+
+}  // namespace
+}  // namespace tessera::synth

@@ -1,1 +1,399 @@
+#include "core/synth/population.h"
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace tessera::synth {
+namespace {
+
+// The real SRL joint table (scripts/derive_srl_attribute_table.py; sample_data/*.json).
+AttributeTable SrlTable() {
+  AttributeTable t;
+  t.attributes = {"gender", "long_hair", "long_sleeves", "long_trousers", "jacket"};
+  const std::map<std::string, double> counts = {
+      {"00010", 1},  {"00101", 1}, {"00110", 1},  {"01000", 12}, {"01010", 26}, {"01011", 1},
+      {"01100", 1},  {"01101", 1}, {"01110", 17}, {"01111", 8},  {"10000", 9},  {"10010", 26},
+      {"10110", 20}, {"10111", 9}, {"11000", 1},  {"11010", 1},  {"11100", 1},  {"11110", 1}};
+  for (const auto& [pattern, count] : counts) t.cells.push_back({pattern, count});
+  return t;
+}
+
+PopulationOptions SrlOptions(int persons, int subjects) {
+  PopulationOptions o;
+  o.persons = persons;
+  o.subjects = subjects;
+  o.table = SrlTable();
+  o.male = {{1.756, 0.069},
+            {0.416, 0.019},
+            {0.345, 0.022},
+            {0.255, 0.021},
+            {1.03, 0.078},
+            {0.94, 0.11},
+            0.4};
+  o.female = {{1.628, 0.064},
+              {0.366, 0.018},
+              {0.357, 0.025},
+              {0.240, 0.022},
+              {0.922, 0.076},
+              {0.83, 0.10},
+              0.4};
+  o.age_values = {4,  13, 17, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29,
+                  30, 31, 32, 34, 35, 36, 42, 45, 52, 54, 58, 62, 66};
+  o.age_weights = {1, 1, 1, 2, 2, 8, 13, 14, 17, 13, 12, 15, 7, 5,
+                   1, 4, 1, 6, 3, 1, 2,  2,  2,  1,  1,  1,  1};
+  o.glasses = {5.0 / 69, 28.0 / 68};
+  o.hat = {0.0, 3.0 / 68};
+  return o;
+}
+
+// Mean of attribute `a` (and of a*b) under the table, and in a drawn population.
+struct Moments {
+  std::map<std::string, double> mean;
+  std::map<std::pair<std::string, std::string>, double> cross;
+};
+
+Moments TableMoments(const AttributeTable& t) {
+  Moments m;
+  double total = 0.0;
+  for (const auto& c : t.cells) total += c.weight;
+  for (const auto& c : t.cells) {
+    for (size_t i = 0; i < t.attributes.size(); ++i) {
+      const double xi = c.pattern[i] - '0';
+      m.mean[t.attributes[i]] += xi * c.weight / total;
+      for (size_t j = 0; j < t.attributes.size(); ++j) {
+        m.cross[{t.attributes[i], t.attributes[j]}] += xi * (c.pattern[j] - '0') * c.weight / total;
+      }
+    }
+  }
+  return m;
+}
+
+Moments SampleMoments(const std::vector<PersonSpec>& persons) {
+  Moments m;
+  const double n = static_cast<double>(persons.size());
+  for (const auto& p : persons) {
+    for (const auto& [a, va] : p.attributes) {
+      m.mean[a] += va / n;
+      for (const auto& [b, vb] : p.attributes) m.cross[{a, b}] += va * vb / n;
+    }
+  }
+  return m;
+}
+
+double Correlation(const Moments& m, const std::string& a, const std::string& b) {
+  const double pa = m.mean.at(a), pb = m.mean.at(b);
+  return (m.cross.at({a, b}) - pa * pb) / std::sqrt(pa * (1 - pa) * pb * (1 - pb));
+}
+
+const std::vector<std::string> kNames = {"gender", "long_hair", "long_sleeves", "long_trousers",
+                                         "jacket"};
+
+// `slack` standard errors: 1 for independent persons, more when second recordings cluster them.
+void ExpectMatchesTable(const std::vector<PersonSpec>& persons, double slack) {
+  const Moments want = TableMoments(SrlTable());
+  const Moments got = SampleMoments(persons);
+  const double n = static_cast<double>(persons.size());
+  for (const auto& a : kNames) {
+    const double p = want.mean.at(a);
+    EXPECT_NEAR(got.mean.at(a), p, 3.0 * slack * std::sqrt(p * (1 - p) / n)) << a;
+  }
+  for (size_t i = 0; i < kNames.size(); ++i) {
+    for (size_t j = i + 1; j < kNames.size(); ++j) {
+      const double r = Correlation(want, kNames[i], kNames[j]);
+      // Large-sample standard error of a correlation coefficient.
+      const double se = (1 - r * r) / std::sqrt(n) + 0.002;
+      EXPECT_NEAR(Correlation(got, kNames[i], kNames[j]), r, 3.0 * slack * se)
+          << kNames[i] << "-" << kNames[j];
+    }
+  }
+}
+
+TEST(Population, FrequenciesAndCorrelationsMatchTheTable) {
+  const auto persons = DrawPopulation(SrlOptions(5000, 5000), 7);
+  ASSERT_EQ(persons.size(), 5000u);
+  ExpectMatchesTable(persons, 1.0);
+  EXPECT_LT(Correlation(SampleMoments(persons), "gender", "long_hair"), -0.85);
+}
+
+TEST(Population, SecondRecordingsKeepTheTable) {
+  // Each repeat is conditioned on its subject's sex and hair, so the joint table still holds;
+  // pairs are correlated, hence the wider bound.
+  ExpectMatchesTable(DrawPopulation(SrlOptions(4000, 2000), 11), 1.5);
+}
+
+TEST(Population, CodesAndSubjects) {
+  auto o = SrlOptions(40, 30);
+  o.code_prefix = "demo_person_";
+  const auto persons = DrawPopulation(o, 3);
+  ASSERT_EQ(persons.size(), 40u);
+  EXPECT_EQ(persons[0].code, "demo_person_001");
+  EXPECT_EQ(persons[39].code, "demo_person_040");
+  EXPECT_EQ(persons[0].subject, "demo_subject_001");
+  std::map<std::string, std::vector<const PersonSpec*>> by_subject;
+  std::set<std::string> codes;
+  for (const auto& p : persons) {
+    by_subject[p.subject].push_back(&p);
+    codes.insert(p.code);
+  }
+  EXPECT_EQ(codes.size(), 40u);
+  EXPECT_EQ(by_subject.size(), 30u);
+  int twice = 0;
+  for (const auto& [subject, recordings] : by_subject) {
+    ASSERT_LE(recordings.size(), 2u) << subject;
+    if (recordings.size() == 2) ++twice;
+  }
+  EXPECT_EQ(twice, 10);
+}
+
+TEST(Population, SubjectRecordedTwiceKeepsBodyAndHair) {
+  const auto persons = DrawPopulation(SrlOptions(200, 100), 5);
+  std::map<std::string, const PersonSpec*> first;
+  int pairs = 0, clothes_changed = 0;
+  for (const auto& p : persons) {
+    const auto [it, inserted] = first.emplace(p.subject, &p);
+    if (inserted) continue;
+    const PersonSpec& a = *it->second;
+    ++pairs;
+    EXPECT_EQ(a.sex, p.sex);
+    EXPECT_EQ(a.age, p.age);
+    EXPECT_EQ(a.shape.stature, p.shape.stature);
+    EXPECT_EQ(a.shape.hip_width, p.shape.hip_width);
+    EXPECT_EQ(a.appearance.skin.albedo, p.appearance.skin.albedo);
+    EXPECT_EQ(a.appearance.hair.albedo, p.appearance.hair.albedo);
+    EXPECT_EQ(a.appearance.hair_style, p.appearance.hair_style);
+    EXPECT_EQ(a.appearance.hair_length, p.appearance.hair_length);
+    EXPECT_EQ(a.appearance.glasses, p.appearance.glasses);
+    EXPECT_EQ(a.attributes.at("gender"), p.attributes.at("gender"));
+    EXPECT_EQ(a.attributes.at("long_hair"), p.attributes.at("long_hair"));
+    EXPECT_EQ(a.ambiguous.count("long_hair"), p.ambiguous.count("long_hair"));
+    if (a.appearance.top.albedo != p.appearance.top.albedo) ++clothes_changed;
+  }
+  EXPECT_EQ(pairs, 100);
+  EXPECT_GT(clothes_changed, 90);
+}
+
+TEST(Population, StatureBySexOverlapsAndDiffersAsConfigured) {
+  const auto persons = DrawPopulation(SrlOptions(6000, 6000), 13);
+  std::vector<double> male, female;
+  for (const auto& p : persons) {
+    if (p.age < 18) continue;  // children are scaled by the growth curve
+    (p.sex == Sex::kMale ? male : female).push_back(p.shape.stature);
+  }
+  auto mean_sd = [](const std::vector<double>& v) {
+    double m = 0.0, s = 0.0;
+    for (double x : v) m += x / static_cast<double>(v.size());
+    for (double x : v) s += (x - m) * (x - m) / static_cast<double>(v.size() - 1);
+    return std::pair{m, std::sqrt(s)};
+  };
+  const auto [mm, ms] = mean_sd(male);
+  const auto [fm, fs] = mean_sd(female);
+  EXPECT_NEAR(mm, 1.756, 3 * 0.069 / std::sqrt(male.size()) + 0.001);
+  EXPECT_NEAR(fm, 1.628, 3 * 0.064 / std::sqrt(female.size()) + 0.001);
+  EXPECT_NEAR(ms, 0.069, 0.005);
+  EXPECT_NEAR(fs, 0.064, 0.005);
+  // Overlap: a good share of women are taller than the shortest quarter of men.
+  int tall_women = 0;
+  for (double s : female) tall_women += s > mm - 0.05 ? 1 : 0;
+  EXPECT_GT(tall_women, static_cast<int>(female.size()) / 10);
+}
+
+TEST(Population, MeasurementsCorrelateWithStature) {
+  const auto persons = DrawPopulation(SrlOptions(5000, 5000), 17);
+  double n = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+  for (const auto& p : persons) {
+    if (p.sex != Sex::kMale || p.age < 18) continue;
+    const double x = p.shape.stature, y = p.shape.shoulder_width;
+    n += 1, sx += x, sy += y, sxx += x * x, syy += y * y, sxy += x * y;
+  }
+  const double r = (sxy - sx * sy / n) / std::sqrt((sxx - sx * sx / n) * (syy - sy * sy / n));
+  EXPECT_NEAR(r, 0.4, 0.08);
+}
+
+TEST(Population, ChildrenAreSmaller) {
+  auto o = SrlOptions(300, 300);
+  o.age_values = {4};
+  o.age_weights = {1};
+  for (const auto& p : DrawPopulation(o, 1)) EXPECT_LT(p.shape.stature, 1.25) << p.code;
+}
+
+void ExpectHairMatches(const PersonSpec& p) {
+  const Appearance& a = p.appearance;
+  const bool ambiguous = p.ambiguous.count("long_hair") > 0;
+  EXPECT_EQ(ambiguous, a.hair_style == HairStyle::kMedium) << p.code;
+  if (ambiguous) {
+    EXPECT_GE(a.hair_length, 0.20);
+    EXPECT_LE(a.hair_length, 0.27);
+  } else if (p.attributes.at("long_hair")) {
+    EXPECT_TRUE(a.hair_style == HairStyle::kLong || a.hair_style == HairStyle::kPonytail);
+    EXPECT_GE(a.hair_length, 0.28);
+  } else {
+    EXPECT_TRUE(a.hair_style == HairStyle::kShort || a.hair_style == HairStyle::kBald);
+    EXPECT_LT(a.hair_length, 0.2);
+    if (a.hair_style == HairStyle::kBald) {
+      EXPECT_EQ(p.sex, Sex::kMale);
+    }
+  }
+}
+
+void ExpectClothesMatch(const PersonSpec& p) {
+  const Appearance& a = p.appearance;
+  EXPECT_EQ(p.attributes.at("long_sleeves") == 1, a.sleeve_length == 1.0) << p.code;
+  if (!p.attributes.at("long_sleeves")) {
+    EXPECT_LE(a.sleeve_length, 0.35);
+  }
+  const bool trousers_ambiguous = p.ambiguous.count("long_trousers") > 0;
+  switch (a.lower) {
+    case LowerGarment::kLongTrousers:
+      EXPECT_EQ(p.attributes.at("long_trousers"), 1);
+      EXPECT_EQ(a.trouser_length, 1.0);
+      EXPECT_FALSE(trousers_ambiguous);
+      break;
+    case LowerGarment::kThreeQuarterTrousers:
+      EXPECT_TRUE(trousers_ambiguous);
+      EXPECT_GE(a.trouser_length, 0.65);
+      EXPECT_LE(a.trouser_length, 0.82);
+      break;
+    case LowerGarment::kLongSkirt:
+      EXPECT_TRUE(trousers_ambiguous);
+      EXPECT_EQ(p.attributes.at("long_trousers"), 0);
+      EXPECT_EQ(p.sex, Sex::kFemale);
+      break;
+    case LowerGarment::kShorts:
+    case LowerGarment::kSkirt:
+      EXPECT_EQ(p.attributes.at("long_trousers"), 0);
+      EXPECT_FALSE(trousers_ambiguous);
+      EXPECT_LT(a.trouser_length, 0.6);
+      break;
+  }
+  if (a.lower == LowerGarment::kSkirt) {
+    EXPECT_EQ(p.sex, Sex::kFemale);
+  }
+  EXPECT_EQ(p.attributes.at("jacket") == 1, a.outer_layer == OuterLayer::kJacket);
+  EXPECT_EQ(p.ambiguous.count("jacket") > 0, a.outer_layer == OuterLayer::kCardigan);
+  if (a.outer_layer == OuterLayer::kCardigan) {
+    EXPECT_EQ(p.attributes.at("long_sleeves"), 1);
+  }
+}
+
+TEST(Population, AppearanceMatchesTheTruth) {
+  const auto persons = DrawPopulation(SrlOptions(3000, 2000), 19);
+  for (const auto& p : persons) {
+    ASSERT_EQ(p.attributes.size(), 5u);
+    EXPECT_EQ(p.attributes.at("gender") == 1, p.sex == Sex::kMale);
+    ExpectHairMatches(p);
+    ExpectClothesMatch(p);
+  }
+}
+
+TEST(Population, AmbiguousCasesOccurAtTheConfiguredRates) {
+  const auto persons = DrawPopulation(SrlOptions(8000, 8000), 23);
+  const double n = static_cast<double>(persons.size());
+  double medium = 0, three_quarter = 0, cardigan = 0, eligible = 0;
+  for (const auto& p : persons) {
+    medium += p.appearance.hair_style == HairStyle::kMedium;
+    three_quarter += p.appearance.lower == LowerGarment::kThreeQuarterTrousers;
+    if (!p.attributes.at("jacket") && p.attributes.at("long_sleeves")) {
+      ++eligible;
+      cardigan += p.appearance.outer_layer == OuterLayer::kCardigan;
+    }
+  }
+  EXPECT_NEAR(medium / n, 0.12, 3 * std::sqrt(0.12 * 0.88 / n));
+  EXPECT_NEAR(three_quarter / n, 0.08, 3 * std::sqrt(0.08 * 0.92 / n));
+  EXPECT_NEAR(cardigan / eligible, 0.10, 3 * std::sqrt(0.10 * 0.90 / eligible));
+}
+
+TEST(Population, GlassesHatAndAgeFollowTheOptions) {
+  const auto persons = DrawPopulation(SrlOptions(8000, 8000), 29);
+  double men = 0, women = 0, glasses_m = 0, glasses_f = 0, hat_m = 0, hat_f = 0, age = 0;
+  for (const auto& p : persons) {
+    const bool male = p.sex == Sex::kMale;
+    (male ? men : women) += 1;
+    (male ? glasses_m : glasses_f) += p.appearance.glasses;
+    (male ? hat_m : hat_f) += p.appearance.hat;
+    age += p.age;
+  }
+  EXPECT_NEAR(glasses_m / men, 28.0 / 68, 0.03);
+  EXPECT_NEAR(glasses_f / women, 5.0 / 69, 0.015);
+  EXPECT_NEAR(hat_m / men, 3.0 / 68, 0.012);
+  EXPECT_EQ(hat_f, 0);
+  // Histogram mean of the SRL ages: 27.2 years.
+  EXPECT_NEAR(age / static_cast<double>(persons.size()), 27.2, 0.4);
+}
+
+TEST(Population, ColoursAreLinearReflectancesAcrossTheRange) {
+  const auto persons = DrawPopulation(SrlOptions(2000, 2000), 31);
+  double darkest_skin = 1, lightest_skin = 0, black_hair = 0, young = 0;
+  for (const auto& p : persons) {
+    const Appearance& a = p.appearance;
+    for (const Material* m : {&a.skin, &a.hair, &a.top, &a.bottom, &a.shoes}) {
+      EXPECT_GE(m->albedo.minCoeff(), 0.0f);
+      EXPECT_LE(m->albedo.maxCoeff(), 1.0f);
+      EXPECT_GE(m->ir_reflectance, 0.0f);
+      EXPECT_LE(m->ir_reflectance, 1.0f);
+    }
+    EXPECT_GE(a.skin.ir_reflectance, 0.37f);
+    EXPECT_LE(a.skin.ir_reflectance, 0.63f);
+    darkest_skin = std::min(darkest_skin, static_cast<double>(a.skin.albedo.mean()));
+    lightest_skin = std::max(lightest_skin, static_cast<double>(a.skin.albedo.mean()));
+    if (p.age < 50) {
+      ++young;
+      black_hair += a.hair.ir_reflectance < 0.07f;
+    }
+  }
+  EXPECT_LT(darkest_skin, 0.03);
+  EXPECT_GT(lightest_skin, 0.6);
+  EXPECT_NEAR(black_hair / young, 0.45, 0.05);
+}
+
+bool SamePopulation(const std::vector<PersonSpec>& a, const std::vector<PersonSpec>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (a[i].code != b[i].code || a[i].subject != b[i].subject ||
+        a[i].attributes != b[i].attributes || a[i].ambiguous != b[i].ambiguous ||
+        a[i].shape.stature != b[i].shape.stature ||
+        a[i].appearance.top.albedo != b[i].appearance.top.albedo ||
+        a[i].appearance.hair_length != b[i].appearance.hair_length) {
+      return false;
+    }
+  }
+  return true;
+}
+
+TEST(Population, SameSeedSameOutputOtherSeedOther) {
+  const auto o = SrlOptions(60, 50);
+  EXPECT_TRUE(SamePopulation(DrawPopulation(o, 42), DrawPopulation(o, 42)));
+  EXPECT_FALSE(SamePopulation(DrawPopulation(o, 42), DrawPopulation(o, 43)));
+}
+
+TEST(Population, TableWithOtherAttributes) {
+  auto o = SrlOptions(200, 200);
+  o.table.attributes = {"jacket", "backpack"};
+  o.table.cells = {{"00", 3}, {"01", 1}, {"10", 1}};
+  for (const auto& p : DrawPopulation(o, 1)) {
+    ASSERT_EQ(p.attributes.size(), 2u);
+    EXPECT_FALSE(p.attributes.at("jacket") && p.attributes.at("backpack"));
+    EXPECT_EQ(p.attributes.at("jacket") == 1, p.appearance.outer_layer == OuterLayer::kJacket);
+    EXPECT_EQ(p.ambiguous.count("long_hair"), 0u);  // not an attribute of this table
+  }
+}
+
+TEST(Population, RefusesBadOptions) {
+  auto o = SrlOptions(10, 4);  // a subject is recorded at most twice
+  EXPECT_THROW(DrawPopulation(o, 1), std::invalid_argument);
+  o = SrlOptions(10, 11);
+  EXPECT_THROW(DrawPopulation(o, 1), std::invalid_argument);
+  o = SrlOptions(10, 10);
+  o.table.cells = {{"0101", 1}};
+  EXPECT_THROW(DrawPopulation(o, 1), std::invalid_argument);
+  o.table.cells = {{"01010", 0}};
+  EXPECT_THROW(DrawPopulation(o, 1), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace tessera::synth

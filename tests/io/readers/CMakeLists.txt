@@ -4,6 +4,7 @@ tessera_add_test(io_readers_test
     reader_fixtures.cc
     format_detection_test.cc
     image_header_test.cc
+    png_write_test.cc
     frame_loading_test.cc
     tum_reader_test.cc
     cad60_reader_test.cc

@@ -1,0 +1,267 @@
+#include "app/jobs/synth_job.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <fstream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <thread>
+
+#include "core/geometry/person_crop.h"
+#include "core/synth/population.h"
+#include "core/synth/synth_recording.h"
+#include "core/util/error.h"
+#include "io/synth/synth_config_json.h"
+#include "io/synth/synth_output.h"
+#include "io/writers/tessera_recording_writer.h"
+#include "tessera/git_commit.h"
+#include "tessera/version.h"
+
+namespace tessera {
+namespace fs = std::filesystem;
+namespace {
+
+// Top-level seed paths: each part of the output has its own stream.
+constexpr uint64_t kPopulationSeed = 1;
+constexpr uint64_t kVotesSeed = 2;
+constexpr uint64_t kRecordingsSeed = 3;
+// SRL crops keep what a tracker's segmentation would: an arm's reach around the person.
+constexpr double kSrlCropRadius = 0.9;
+
+fs::path PartialFolder(const fs::path& out) { return out.string() + ".partial"; }
+
+void CheckOutputFolder(const fs::path& out) {
+  std::error_code ec;
+  if (fs::exists(out, ec)) throw InputError(out, "exists already; choose a new folder");
+  const fs::path parent = fs::absolute(out).parent_path();
+  if (!fs::is_directory(parent, ec)) throw InputError(out, "its folder does not exist");
+  // Never removed unasked: it may be another run's work in progress, or a folder of the user's.
+  if (fs::exists(PartialFolder(out), ec)) {
+    throw InputError(
+        PartialFolder(out),
+        "exists (an interrupted or running synth?); remove it or choose another --out");
+  }
+}
+
+TesseraRecordingHeader HeaderOf(const synth::RecordingScene& scene,
+                                const synth::SynthConfig& config) {
+  TesseraRecordingHeader header;
+  header.dataset = config.dataset;
+  header.name = scene.Plan().name;
+  header.sensor = "synthetic_" + scene.Sensor().name;
+  header.intrinsics = scene.Sensor().intrinsics;
+  header.camera_to_world = scene.CameraPose();
+  header.sequence_kind = scene.Plan().sequence_kind;
+  for (size_t slot = 0; slot < scene.Plan().persons.size(); ++slot) {
+    const synth::PersonSpec& p = scene.Person(slot);
+    header.persons.push_back({p.code, p.subject, p.attributes});
+  }
+  return header;
+}
+
+// The SRL pose file of a crop: where the person is, how fast it moves, which way it faces.
+CropPose PoseOf(const PersonObservation& seen, const synth::RecordingScene& scene, int frame,
+                const Eigen::Vector2d& median) {
+  CropPose pose;
+  pose.position_x = median.x();
+  pose.position_y = median.y();
+  if (scene.Frames() > 1 && scene.Plan().srl_sequence != 1) {
+    const int a = std::max(0, frame - 1);
+    const int b = std::min(scene.Frames() - 1, std::max(frame, 1));
+    const Eigen::Vector2d delta = scene.Pose(0, b).position - scene.Pose(0, a).position;
+    pose.velocity_x = delta.x() / ((b - a) * scene.Plan().timing.interval_s);
+    pose.velocity_y = delta.y() / ((b - a) * scene.Plan().timing.interval_s);
+  }
+  pose.theta_deg = seen.orientation_deg;
+  pose.sensor_distance = seen.distance;
+  return pose;
+}
+
+struct RenderContext {
+  const synth::SynthConfig& config;
+  const std::vector<synth::PersonSpec>& population;
+  const std::optional<SrlLayoutWriter>& srl;
+  fs::path recordings_folder;
+  std::atomic<int64_t> frames_done{0};
+  std::atomic<int64_t> srl_clouds{0};
+};
+
+void WriteSrlCrop(const synth::RecordingScene& scene, const synth::SynthFrame& frame,
+                  RenderContext& context) {
+  if (!context.srl || scene.Plan().srl_sequence == 0 || frame.persons.empty()) return;
+  const PointCloud world = PersonPointsWorld(frame.depth, frame.rgb, frame.mask, 1,
+                                             scene.Sensor().intrinsics, scene.CameraPose());
+  if (world.size() == 0) return;
+  const int number = scene.Plan().persons[0] + 1;
+  context.srl->AddCrop(
+      number, scene.Plan().srl_sequence, static_cast<int>(frame.index) + 1,
+      WithinRadius(ToCropFrame(world), kSrlCropRadius),
+      PoseOf(frame.persons[0], scene, static_cast<int>(frame.index), MedianXY(world)));
+  ++context.srl_clouds;
+}
+
+SynthRecordingSummary RenderRecording(const synth::RecordingPlan& plan, RenderContext& context,
+                                      const std::stop_token& stop) {
+  const synth::RecordingScene scene(plan, context.population, context.config);
+  TesseraRecordingWriter writer(context.recordings_folder / plan.name,
+                                HeaderOf(scene, context.config));
+  SynthRecordingSummary summary{plan.name, plan.sequence_kind, {}, scene.Frames()};
+  for (size_t slot = 0; slot < plan.persons.size(); ++slot) {
+    summary.persons.push_back(scene.Person(slot).code);
+  }
+  for (int i = 0; i < scene.Frames(); ++i) {
+    ThrowIfStopped(stop);
+    const synth::SynthFrame frame = scene.Render(i);
+    writer.AddFrame(frame.index, frame.timestamp, frame.rgb, frame.depth, frame.mask,
+                    frame.persons);
+    WriteSrlCrop(scene, frame, context);
+    ++context.frames_done;
+  }
+  writer.Finish();
+  return summary;
+}
+
+// Recordings are the unit of work: each is rendered from its own seed, so the files do not depend
+// on which thread renders which. Progress is reported from the calling thread only (sinks need not
+// be thread-safe).
+std::vector<SynthRecordingSummary> RenderAll(const std::vector<synth::RecordingPlan>& plans,
+                                             RenderContext& context, int threads,
+                                             ProgressSink& progress, const std::stop_token& stop) {
+  int64_t total = 0;
+  for (const auto& plan : plans) total += plan.timing.frames;
+  std::vector<SynthRecordingSummary> summaries(plans.size());
+  std::atomic<size_t> next{0};
+  std::atomic<int> running{threads};
+  std::stop_source workers_stop;
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  {
+    std::vector<std::jthread> workers;
+    for (int t = 0; t < threads; ++t) {
+      workers.emplace_back([&] {
+        try {
+          for (size_t i = next++; i < plans.size(); i = next++) {
+            summaries[i] = RenderRecording(plans[i], context, workers_stop.get_token());
+          }
+        } catch (...) {
+          std::lock_guard lock(failure_mutex);
+          if (!failure) failure = std::current_exception();
+          workers_stop.request_stop();
+        }
+        --running;
+      });
+    }
+    while (running > 0) {
+      if (stop.stop_requested()) workers_stop.request_stop();
+      progress.Report("rendering", context.frames_done, total);
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
+  ThrowIfStopped(stop);
+  progress.Report("rendering", total, total);
+  return summaries;
+}
+
+void WriteManifest(const fs::path& path, const SynthOptions& options,
+                   const synth::SynthConfig& config, const SynthResult& result) {
+  nlohmann::json recordings = nlohmann::json::array();
+  for (const SynthRecordingSummary& r : result.recordings) {
+    recordings.push_back({{"name", r.name},
+                          {"sequence_kind", r.sequence_kind},
+                          {"persons", r.persons},
+                          {"frames", r.frames}});
+  }
+  const nlohmann::json manifest = {
+      {"format", "tessera_synth"},
+      {"format_version", 1},
+      {"tool", std::string("tessera ") + TESSERA_VERSION + " (" + TESSERA_GIT_COMMIT + ")"},
+      {"config", options.config.filename().string()},
+      {"dataset", config.dataset},
+      {"seed", result.seed},
+      {"sensor", config.sensor.name},
+      {"persons", result.persons},
+      {"subjects", result.subjects},
+      {"votes", result.votes},
+      {"frames", result.frames},
+      {"srl_layout", config.srl_layout},
+      {"srl_clouds", result.srl_clouds},
+      {"persons_only", options.persons_only},
+      {"recordings", recordings}};
+  std::ofstream out(path, std::ios::binary);
+  out << manifest.dump(2) << "\n";
+  out.close();
+  if (!out) throw InputError(path, "cannot write (disk full?)");
+}
+
+int64_t CountSubjects(const std::vector<synth::PersonSpec>& population) {
+  std::set<std::string> subjects;
+  for (const auto& p : population) subjects.insert(p.subject);
+  return static_cast<int64_t>(subjects.size());
+}
+
+int ThreadsFor(const SynthOptions& options, size_t recordings) {
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const size_t wanted = options.threads > 0 ? static_cast<size_t>(options.threads) : cores;
+  return static_cast<int>(std::clamp<size_t>(recordings, 1, wanted));
+}
+
+}  // namespace
+
+void SynthOptions::Check() const {
+  if (config.empty()) throw InputError("--config", "is required");
+  if (out.empty()) throw InputError("--out", "is required");
+  if (threads < 0) throw InputError("--threads", "must be 0 (one per core) or more");
+}
+
+SynthResult RunSynth(const SynthOptions& options, ProgressSink& progress, std::stop_token stop) {
+  options.Check();
+  const synth::SynthConfig config = ReadSynthConfig(options.config);
+  CheckOutputFolder(options.out);
+  SynthResult result;
+  result.out = options.out;
+  result.seed = options.seed.value_or(config.seed);
+  progress.Report("drawing the population", 0, 0);
+  const auto population =
+      synth::DrawPopulation(config.population, synth::SeedFor(result.seed, {kPopulationSeed}));
+  const auto votes = synth::SimulateVotes(population, config.annotators,
+                                          synth::SeedFor(result.seed, {kVotesSeed}));
+  result.persons = static_cast<int64_t>(population.size());
+  result.subjects = CountSubjects(population);
+  result.votes = static_cast<int64_t>(votes.size());
+  const auto plans = options.persons_only
+                         ? std::vector<synth::RecordingPlan>{}
+                         : synth::PlanRecordings(config, population,
+                                                 synth::SeedFor(result.seed, {kRecordingsSeed}));
+
+  const fs::path partial = PartialFolder(options.out);
+  std::error_code ec;
+  try {
+    fs::create_directories(partial / "recordings");
+    WritePersonsJson(partial / "persons.json", population);
+    WriteVotesCsv(partial / "votes.csv", votes);
+    std::optional<SrlLayoutWriter> srl;
+    if (config.srl_layout || options.persons_only) {
+      srl.emplace(partial / "srl");
+      srl->WriteGroundtruth(population, MajorityLabels(population, votes));
+    }
+    RenderContext context{config, population, srl, partial / "recordings"};
+    result.recordings =
+        RenderAll(plans, context, ThreadsFor(options, plans.size()), progress, stop);
+    result.frames = context.frames_done;
+    result.srl_clouds = context.srl_clouds;
+    WriteManifest(partial / "synth.json", options, config, result);
+    // rename() would replace an empty folder that appeared meanwhile: look again first.
+    if (fs::exists(options.out, ec)) throw InputError(options.out, "appeared while generating");
+    fs::rename(partial, options.out);
+  } catch (...) {
+    fs::remove_all(partial, ec);
+    throw;
+  }
+  return result;
+}
+
+}  // namespace tessera
