@@ -248,6 +248,9 @@ PrimitiveList BuildRoom(const Room& room) {
                           {0.5 * length, 0.05, 0.5 * kWallHeight}, id, room.walls,
                           Part::kBackground));
   }
+  // A ceiling: sensors pitched up, and people standing near, see it.
+  out.push_back(MakeBox({mid_x, 0.0, kWallHeight + 0.02}, {0.5 * length, room.half_width, 0.02}, id,
+                        internal::Tinted(room.walls, 1.1), Part::kBackground));
   // Skirting boards: a horizontal edge at the floor that floor fits and segmentation must cope
   // with.
   Material skirting = internal::Tinted(room.walls, 0.8);

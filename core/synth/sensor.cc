@@ -21,7 +21,9 @@ SensorSpec KinectV2() {
   s.name = "kinect_v2";
   s.intrinsics = CentredIntrinsics(512, 424, 365.0);
   s.min_range = 0.5;
-  s.max_range = 4.5;
+  // The v2 is specified for 0.5-4.5 m, where the SRL recordings keep their people, but it reports
+  // walls out to 8 m: a room's back wall belongs in the frame, noisy.
+  s.max_range = 8.0;
   // The Nguyen et al. axial model was measured on the v1; it is kept for the v2 so that both
   // presets are on the same footing (the generator's consumers compare them), see sensor.h.
   s.lateral_sigma_px = 0.7;

@@ -27,7 +27,7 @@ struct SensorSpec {
   double colour_noise = 2.0;           // sigma of colour noise, 0..255 units
 };
 
-// Kinect v2 (time of flight): 512x424, fx ~ 365, 0.5-4.5 m.
+// Kinect v2 (time of flight): 512x424, fx ~ 365, depth reported 0.5-8 m (specified to 4.5 m).
 SensorSpec KinectV2();
 // Kinect v1 (structured light): 640x480, f = 525, 0.5-4.5 m, disparity quantisation.
 SensorSpec KinectV1();

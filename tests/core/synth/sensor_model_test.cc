@@ -136,10 +136,12 @@ cv::Mat Interior(const IdealImage& ideal, int primitive, int border) {
 }
 
 TEST(SensorModel, RangeLimitsAndNearClipping) {
-  for (const double z : {0.4, 4.8}) {
+  for (const double z : {0.4, 8.5}) {  // the v2 reports 0.5-8 m
     const Shot s = Take({Panel(z, Matte())});
     EXPECT_EQ(ValidShare(s.frame.depth, Everywhere(s.frame.depth)), 0.0) << z;
   }
+  const Shot v1_far = Take({Panel(4.8, Matte())}, KinectV1());  // the v1: 0.5-4.5 m
+  EXPECT_EQ(ValidShare(v1_far.frame.depth, Everywhere(v1_far.frame.depth)), 0.0);
   const Shot ok = Take({Panel(0.7, Matte())});
   EXPECT_GT(ValidShare(ok.frame.depth, Everywhere(ok.frame.depth)), 0.95);
   // Something nearer than the minimum range: lost, while the wall behind it is measured.
