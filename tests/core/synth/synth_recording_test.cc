@@ -197,6 +197,8 @@ double MissingHairShare(float hair_ir) {
 TEST(RecordingSceneTest, BlackHairLosesMuchOfItsDepth) {
   const double black = MissingHairShare(0.04f);
   const double brown = MissingHairShare(0.35f);
+  std::printf("hair pixels without depth: black %.0f%%, brown %.0f%%\n", 100.0 * black,
+              100.0 * brown);
   EXPECT_GT(black, 0.4);
   EXPECT_LT(brown, 0.15);
 }
