@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates docs/synthetic_contact_sheet.png: typical synthetic frames (RGB, depth, bird's-eye
+# Regenerates docs/synthetic_contact_sheet.jpg: typical synthetic frames (RGB, depth, bird's-eye
 # cloud) of each sequence kind, rendered by `tessera render-frame` from a fresh `tessera synth`
 # run, and as the last row the real PCL grabber frame of ../shared/realdata to compare with.
 # Needs ImageMagick's `montage` (not a build dependency: apt-get install imagemagick).
@@ -31,5 +31,5 @@ for id in $(seq 1 "$recordings"); do
     tiles+=("$work/${id}_$view.png")
   done
 done
-montage "${tiles[@]}" -tile 3x -geometry 340x284+4+4 -background '#202020' docs/synthetic_contact_sheet.png
-echo "wrote docs/synthetic_contact_sheet.png (rows: ${picks[*]}; then the real frame if present)"
+montage "${tiles[@]}" -tile 3x -geometry 340x284+4+4 -background "#202020" -quality 85 docs/synthetic_contact_sheet.jpg
+echo "wrote docs/synthetic_contact_sheet.jpg (rows: ${picks[*]}; then the real frame if present)"
