@@ -344,6 +344,9 @@ void ReadIntrinsics(const Section& sensor, Intrinsics& k) {
   s.Read("height", k.height, 16, 8192);
   s.ReadPositive("fx", k.fx, 1e5);
   s.ReadPositive("fy", k.fy, 1e5);
+  // A new size without a principal point keeps the image centred, not the preset's centre.
+  k.cx = (k.width - 1) / 2.0;
+  k.cy = (k.height - 1) / 2.0;
   s.Read("cx", k.cx, 0.0, k.width);
   s.Read("cy", k.cy, 0.0, k.height);
   if (k.cx > k.width || k.cy > k.height) {

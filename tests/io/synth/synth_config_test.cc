@@ -123,6 +123,14 @@ TEST_F(SynthConfigTest, SensorPresetAndOverrides) {
   EXPECT_EQ(config.sensor.max_range, 3.5);
   EXPECT_EQ(config.sensor.intrinsics.fx, 500.0);
   EXPECT_EQ(config.sensor.intrinsics.width, synth::KinectV1().intrinsics.width);
+  EXPECT_EQ(config.sensor.intrinsics.cx, synth::KinectV1().intrinsics.cx);
+
+  // A new image size without a principal point is centred, not left at the preset's centre.
+  c["sensor"] = {{"intrinsics", {{"width", 320}, {"height", 240}, {"fx", 262.5}, {"fy", 262.5}}}};
+  testing::WriteFileBytes(path, c.dump());
+  const auto small = ReadSynthConfig(path);
+  EXPECT_EQ(small.sensor.intrinsics.cx, 159.5);
+  EXPECT_EQ(small.sensor.intrinsics.cy, 119.5);
 }
 
 TEST_F(SynthConfigTest, UnknownKeysAreNamed) {
