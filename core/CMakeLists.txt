@@ -6,6 +6,7 @@ add_library(tessera_core
 add_subdirectory(geometry)
 add_subdirectory(render)
 add_subdirectory(synth)
+add_subdirectory(labels)
 add_library(Tessera::core ALIAS tessera_core)
 target_include_directories(tessera_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(tessera_core PUBLIC Eigen3::Eigen opencv_core opencv_imgproc)

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/labels/label_rule.h"
 #include "core/util/error.h"
 #include "io/files/output_file.h"
 #include "io/pcl/pcd_file.h"
@@ -186,7 +187,8 @@ PersonLabels MajorityLabels(const std::vector<synth::PersonSpec>& persons,
   for (const synth::PersonSpec& p : persons) {
     for (const auto& [attribute, truth] : p.attributes) {
       const auto [yes, no] = counts[p.code][attribute];
-      labels[p.code][attribute] = (yes + no < 2 || yes == no) ? truth : (yes > no ? 1 : 0);
+      const int label = MajorityLabel(yes, no);
+      labels[p.code][attribute] = label < 0 ? truth : label;  // settled by looking, as adjudicated
     }
   }
   return labels;

@@ -22,3 +22,7 @@ tessera_add_test(core_synth_recording_test
   SOURCES synth/synth_recording_test.cc
   LIBS tessera_core
   LABELS core)
+tessera_add_test(core_labels_test
+  SOURCES labels/agreement_test.cc
+  LIBS tessera_core
+  LABELS core)
