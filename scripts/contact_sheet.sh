@@ -2,9 +2,16 @@
 # Regenerates docs/synthetic_contact_sheet.jpg: typical synthetic frames (RGB, depth, bird's-eye
 # cloud) of each sequence kind, rendered by `tessera render-frame` from a fresh `tessera synth`
 # run, and as the last row the real PCL grabber frame of ../shared/realdata to compare with.
-# Needs ImageMagick's `montage` (not a build dependency: apt-get install imagemagick).
+# Needs ImageMagick's `montage` (not a build dependency), installed here when missing.
 # Usage: scripts/contact_sheet.sh [build dir] [config]
 set -euo pipefail
+if ! command -v montage >/dev/null; then
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "contact_sheet: needs ImageMagick's montage; run as root or: apt-get install imagemagick" >&2
+    exit 1
+  fi
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends imagemagick >/dev/null
+fi
 build=${1:-build/release}
 config=${2:-sample_data/tiny.json}
 tessera=$build/app/cli/tessera

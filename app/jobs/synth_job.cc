@@ -4,7 +4,6 @@
 #include <atomic>
 #include <chrono>
 #include <exception>
-#include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -14,6 +13,7 @@
 #include "core/synth/population.h"
 #include "core/synth/synth_recording.h"
 #include "core/util/error.h"
+#include "io/files/output_file.h"
 #include "io/synth/synth_config_json.h"
 #include "io/synth/synth_output.h"
 #include "io/writers/tessera_recording_writer.h"
@@ -191,10 +191,7 @@ void WriteManifest(const fs::path& path, const SynthOptions& options,
       {"srl_clouds", result.srl_clouds},
       {"persons_only", options.persons_only},
       {"recordings", recordings}};
-  std::ofstream out(path, std::ios::binary);
-  out << manifest.dump(2) << "\n";
-  out.close();
-  if (!out) throw InputError(path, "cannot write (disk full?)");
+  WriteTextFile(path, manifest.dump(2) + "\n");
 }
 
 int64_t CountSubjects(const std::vector<synth::PersonSpec>& population) {

@@ -1,6 +1,7 @@
 #include "io/files/output_file.h"
 
 #include <cmath>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
@@ -10,6 +11,19 @@
 
 namespace tessera {
 namespace fs = std::filesystem;
+
+void WriteTextFile(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw InputError(path, "cannot write (disk full?)");
+}
+
+void MakeFolders(const fs::path& folder) {
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec) throw InputError(folder, "cannot create the folder: " + ec.message());
+}
 
 void CheckOutputPath(const fs::path& path) {
   if (path.empty()) throw InputError("output", "no output file given");

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <functional>
 #include <opencv2/core/mat.hpp>
+#include <string>
 
 namespace tessera {
 
@@ -15,6 +16,14 @@ void CheckOutputPath(const std::filesystem::path& path);
 // it was until the rename). `write` gets the temporary path.
 void WriteAtomically(const std::filesystem::path& path,
                      const std::function<void(const std::filesystem::path&)>& write);
+
+// Writes `text` to `path` (replacing it); InputError naming the file when it cannot be written
+// completely (no folder, disk full). Not atomic: for files inside a folder that is itself renamed
+// into place when complete.
+void WriteTextFile(const std::filesystem::path& path, const std::string& text);
+
+// Creates `folder` and its parents; InputError naming it when that fails.
+void MakeFolders(const std::filesystem::path& folder);
 
 // Depth in metres (CV_32FC1, NaN = missing) as the uint16 units a depth PNG stores (1000 per metre
 // for mm, 5000 for TUM); missing and out-of-range values become 0, the formats' "no depth".

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -14,19 +13,6 @@
 namespace tessera {
 namespace fs = std::filesystem;
 namespace {
-
-void WriteText(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw InputError(path, "cannot write (disk full?)");
-}
-
-void MakeFolder(const fs::path& folder) {
-  std::error_code ec;
-  fs::create_directories(folder, ec);
-  if (ec) throw InputError(folder, "cannot create the folder: " + ec.message());
-}
 
 const char* SexName(synth::Sex sex) { return sex == synth::Sex::kMale ? "male" : "female"; }
 
@@ -164,7 +150,7 @@ constexpr const char* kGroundtruthHeader =
 void WritePersonsJson(const fs::path& path, const std::vector<synth::PersonSpec>& persons) {
   nlohmann::json list = nlohmann::json::array();
   for (const synth::PersonSpec& p : persons) list.push_back(PersonJson(p));
-  WriteText(path, nlohmann::json{{"persons", list}}.dump(2) + "\n");
+  WriteTextFile(path, nlohmann::json{{"persons", list}}.dump(2) + "\n");
 }
 
 void WriteVotesCsv(const fs::path& path, const std::vector<synth::SimulatedVote>& votes) {
@@ -172,7 +158,7 @@ void WriteVotesCsv(const fs::path& path, const std::vector<synth::SimulatedVote>
   for (const synth::SimulatedVote& v : votes) {
     text += v.annotator + ',' + v.person + ',' + v.attribute + ',' + v.value + '\n';
   }
-  WriteText(path, text);
+  WriteTextFile(path, text);
 }
 
 PersonLabels MajorityLabels(const std::vector<synth::PersonSpec>& persons,
@@ -195,22 +181,22 @@ PersonLabels MajorityLabels(const std::vector<synth::PersonSpec>& persons,
 }
 
 SrlLayoutWriter::SrlLayoutWriter(fs::path root) : root_(std::move(root)) {
-  MakeFolder(root_ / "kinect2" / "clouds");
+  MakeFolders(root_ / "kinect2" / "clouds");
 }
 
 void SrlLayoutWriter::AddCrop(int person_number, int sequence, int frame, const PointCloud& crop,
                               const CropPose& pose) const {
   const std::string person = PersonFolderName(person_number);
   const fs::path folder = root_ / "kinect2" / "clouds" / person;
-  MakeFolder(folder);
+  MakeFolders(folder);
   const std::string stem = person + "_" + std::to_string(sequence) + "_" + std::to_string(frame);
   WritePcd(folder / (stem + "_cloud.pcd"), crop, PcdEncoding::kBinary);
-  WriteText(folder / (stem + "_pose.txt"),
-            "position_x " + PoseValue(pose.position_x) + "\nposition_y " +
-                PoseValue(pose.position_y) + "\nvelocity_x " + PoseValue(pose.velocity_x) +
-                "\nvelocity_y " + PoseValue(pose.velocity_y) + "\ntheta_deg " +
-                PoseValue(pose.theta_deg) + "\nsensor_distance " + PoseValue(pose.sensor_distance) +
-                "\n");
+  WriteTextFile(folder / (stem + "_pose.txt"),
+                "position_x " + PoseValue(pose.position_x) + "\nposition_y " +
+                    PoseValue(pose.position_y) + "\nvelocity_x " + PoseValue(pose.velocity_x) +
+                    "\nvelocity_y " + PoseValue(pose.velocity_y) + "\ntheta_deg " +
+                    PoseValue(pose.theta_deg) + "\nsensor_distance " +
+                    PoseValue(pose.sensor_distance) + "\n");
 }
 
 void SrlLayoutWriter::WriteGroundtruth(const std::vector<synth::PersonSpec>& persons,
@@ -227,8 +213,8 @@ void SrlLayoutWriter::WriteGroundtruth(const std::vector<synth::PersonSpec>& per
         GroundtruthLine(id, persons[i], it == labels.end() ? persons[i].attributes : it->second);
     truth += GroundtruthLine(id, persons[i], persons[i].attributes);
   }
-  WriteText(root_ / "groundtruth.txt", majority);
-  WriteText(root_ / "groundtruth_true.txt", truth);
+  WriteTextFile(root_ / "groundtruth.txt", majority);
+  WriteTextFile(root_ / "groundtruth_true.txt", truth);
 }
 
 }  // namespace tessera

@@ -128,10 +128,7 @@ void TesseraRecordingWriter::Finish() {
   for (const char* sub : {"rgb", "masks"}) {
     if (fs::is_empty(partial_ / sub, ec)) fs::remove(partial_ / sub, ec);
   }
-  std::ofstream out(partial_ / "recording.json");
-  out << HeaderJson(header_).dump(2) << "\n";
-  out.close();
-  if (!out) throw InputError(partial_ / "recording.json", "cannot write (disk full?)");
+  WriteTextFile(partial_ / "recording.json", HeaderJson(header_).dump(2) + "\n");
   fs::rename(partial_, folder_);
   finished_ = true;
 }
