@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The quick start's first command: installs what is missing, builds, and runs the main job on the
 # bundled sample data: generates the synthetic `demo` set (sample_data/demo.json: about 40 persons
-# in all four SRL sequences and home scenes), imports its recordings into a project, prints the
-# project summary and renders frames to look at.
+# in all four SRL sequences and home scenes), imports its recordings and the simulated annotators'
+# votes into a project, prints the project summary, the labels with their agreement figures and
+# the conflict queue, exports the person crops as an HDF5 dataset, summarises it and renders frames
+# to look at.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -11,14 +13,19 @@ tessera=build/release/app/cli/tessera
 out=${TESSERA_DEMO_DIR:-build/demo}
 # Only what an earlier demo wrote is removed, never a folder the user named by mistake.
 rm -rf "$out/synth" "$out/synth.partial" "$out/demo.db" "$out/demo.db-wal" "$out/demo.db-shm" \
-  "$out"/frame_*.png
+  "$out"/frame_*.png "$out/demo.h5"
 mkdir -p "$out"
 
 "$tessera" --version
 "$tessera" synth --config sample_data/demo.json --out "$out/synth"
 "$tessera" init "$out/demo.db"
 "$tessera" import --project "$out/demo.db" -q "$out"/synth/recordings/*
+"$tessera" votes import --project "$out/demo.db" "$out/synth/votes.csv"
 "$tessera" info --project "$out/demo.db"
+"$tessera" labels --project "$out/demo.db"
+"$tessera" conflicts --project "$out/demo.db" --limit 10
+"$tessera" export --project "$out/demo.db" "$out/demo.h5"
+"$tessera" dataset info "$out/demo.h5"
 home=$("$tessera" info --project "$out/demo.db" --json | /usr/bin/python3 -c '
 import json, sys
 print([r["id"] for r in json.load(sys.stdin)["recordings"] if r["sequence_kind"] == "home"][0])')
@@ -26,4 +33,5 @@ for view in rgb depth cloud; do
   "$tessera" render-frame --project "$out/demo.db" --recording "$home" --frame 20 --view "$view" \
     --out "$out/frame_$view.png"
 done
-echo "demo: generated data in $out/synth, project $out/demo.db, frames $out/frame_*.png"
+echo "demo: generated data in $out/synth, project $out/demo.db, dataset $out/demo.h5," \
+  "frames $out/frame_*.png"

@@ -7,6 +7,10 @@ add_executable(tessera
   command_frames.cc
   command_fixtures.cc
   command_synth.cc
+  command_votes.cc
+  command_persons.cc
+  command_labels.cc
+  command_export.cc
   command_help.cc
 )
 add_dependencies(tessera tessera_git_commit)

@@ -58,6 +58,13 @@ int main(int argc, char** argv) {
   cli::RegisterRelink(app, context);
   cli::RegisterWriteFixtures(app, context);
   cli::RegisterSynth(app, context);
+  cli::RegisterAttributes(app, context);
+  cli::RegisterPersons(app, context);
+  cli::RegisterVote(app, context);
+  cli::RegisterVotes(app, context);
+  cli::RegisterLabels(app, context);
+  cli::RegisterExport(app, context);
+  cli::RegisterDataset(app, context);
   cli::RegisterHelp(app, context);
   try {
     app.parse(argc, argv);

@@ -2,6 +2,11 @@
 # stop token.
 add_library(tessera_jobs
   check_frames.cc
+  dataset_info_job.cc
+  export_job.cc
+  export_samples.cc
+  labels_job.cc
+  votes_job.cc
   import_job.cc
   render_frame_job.cc
   synth_job.cc

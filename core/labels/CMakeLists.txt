@@ -1,3 +1,4 @@
 target_sources(tessera_core PRIVATE
   agreement.cc
+  label_table.cc
 )

@@ -118,6 +118,7 @@ DetectionRow ReadDetection(const sqlite::Statement& row) {
   detection.bearing_deg = row.OptDouble(18);
   observation.orientation_deg = row.OptDouble(19);
   detection.score = row.OptDouble(20);
+  if (const auto value = row.OptInt(21)) detection.mask_value = static_cast<int>(*value);
   return detection;
 }
 
@@ -161,7 +162,8 @@ std::vector<DetectionRow> ProjectDatabase::Detections(int64_t frame_id) const {
   sqlite::Statement select(reader(), R"sql(
     SELECT d.id, d.frame_id, d.source, p.code, t.name, d.coordinates, d.box_x0, d.box_y0,
            d.box_x1, d.box_y1, d.head_x, d.head_y, d.head_z, d.centroid_x, d.centroid_y,
-           d.centroid_z, d.visible_fraction, d.distance, d.bearing_deg, d.orientation_deg, d.score
+           d.centroid_z, d.visible_fraction, d.distance, d.bearing_deg, d.orientation_deg, d.score,
+           d.mask_value
     FROM detections d
     LEFT JOIN persons p ON p.id = d.person_id
     LEFT JOIN tracks t ON t.id = d.track_id

@@ -73,6 +73,53 @@ struct VoteChange {
   std::string changed_at;              // ISO 8601 UTC
 };
 
+// A current vote (table votes).
+struct VoteRow {
+  std::string person_code;
+  std::string attribute;
+  std::string annotator;
+  VoteValue value = VoteValue::kUnsure;
+  std::string updated_at;  // ISO 8601 UTC
+};
+
+// One line of a votes import: set `value`, or withdraw the vote when it is empty ("none").
+struct VoteEdit {
+  std::string annotator;
+  std::string person_code;
+  std::string attribute;
+  std::optional<VoteValue> value;
+  long line = 0;  // line of the CSV file, for error messages; 0 when not from a file
+};
+
+struct VoteEditCounts {
+  int64_t set = 0, changed = 0, withdrawn = 0, unchanged = 0;
+};
+
+// A decided label of a person: an adjudication, a reference label of an imported dataset or a
+// synthetic person's true attribute.
+struct Decision {
+  std::string person_code;
+  std::string attribute;
+  int value = 0;       // 1 yes, 0 no
+  std::string source;  // adjudications: the adjudicator ("" when unknown); reference: its source
+  std::string note;    // adjudications only
+  std::string decided_at;  // adjudications only, ISO 8601 UTC
+};
+
+struct TrackRow {
+  int64_t id = 0;
+  int64_t recording_id = 0;
+  std::string name;
+  std::string person_code;  // empty when unassigned
+  DetectionSource source = DetectionSource::kGroundTruth;
+  int64_t detections = 0;
+};
+
+struct PersonStats {
+  PersonRow person;
+  int64_t tracks = 0, detections = 0, votes = 0;
+};
+
 // `observation.camera_frame` is true when the recording had no extrinsics and the ground truth
 // came in the camera frame (kept as given). A centroid known in x/y only (SRL crop poses) has
 // z = NaN.
@@ -85,6 +132,7 @@ struct DetectionRow {
   PersonObservation observation;  // world frame
   std::optional<double> bearing_deg;
   std::optional<double> score;
+  std::optional<int> mask_value;  // the person's value in the frame's instance mask, when known
 };
 
 struct FrameFilter {
@@ -168,6 +216,43 @@ class ProjectDatabase {
                     const std::string& annotator);
   // Oldest first.
   std::vector<VoteChange> VoteHistory(const std::string& person_code) const;
+  // Every current vote, ordered by person code, attribute id, annotator name.
+  std::vector<VoteRow> Votes() const;
+  // Applies every edit in one transaction (votes import): all or none. Unknown annotators are
+  // created; an unknown person or attribute throws InputError naming it (and edit.line when set).
+  // Returns how many votes were set, changed, withdrawn, and left as they were.
+  VoteEditCounts ApplyVoteEdits(const std::vector<VoteEdit>& edits);
+
+  // Adds a lab's own attribute. InputError unless `name` is safe as an HDF5 name
+  // ([a-z][a-z0-9_]{0,62}) and new.
+  int64_t AddAttribute(const std::string& name, const std::string& description);
+
+  // --- persons (io/db/persons.cc) ---
+  // Links a track of a recording to a person (and every detection of the track); creates the
+  // person (its own subject, dataset "manual") when the code is new. InputError for an unknown
+  // recording or track.
+  void AssignTrack(int64_t recording_id, const std::string& track, const std::string& person_code);
+  // Tracks of a recording (all recordings when empty), with their person and detection count.
+  std::vector<TrackRow> Tracks(std::optional<int64_t> recording_id) const;
+  // Per person: subject, dataset, tracks, detections, votes.
+  std::vector<PersonStats> PersonsWithStats() const;
+  void RenamePerson(const std::string& code, const std::string& new_code);
+  // `absorbed` is the same person as `kept`: its tracks, detections, votes, adjudications,
+  // reference labels and true attributes move to `kept` and `absorbed` is removed. Refuses
+  // (InputError, nothing changed) when the two disagree on a vote of one annotator, an
+  // adjudication, a reference label or a true attribute.
+  void MergePersons(const std::string& kept, const std::string& absorbed);
+  // Moves a person to a subject, created when new; a subject left with no person is removed.
+  void SetSubject(const std::string& person_code, const std::string& subject_code);
+
+  // --- labels (io/db/labels.cc) ---
+  // value 1/0 decides; nullopt withdraws the adjudication (false when there was none).
+  bool Adjudicate(const std::string& person_code, const std::string& attribute,
+                  std::optional<int> value, const std::string& adjudicator,
+                  const std::string& note);
+  std::vector<Decision> Adjudications() const;
+  std::vector<Decision> ReferenceLabels() const;  // Decision::source = the dataset's source name
+  std::vector<Decision> GroundTruthAttributes() const;
 
   ProjectSummary Summary() const;
 

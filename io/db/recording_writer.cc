@@ -133,9 +133,9 @@ RecordingWriter::RecordingWriter(sqlite3* db, const RecordingIndex& index,
         INSERT INTO detections (frame_id, source, person_id, track_id, coordinates,
                                 box_x0, box_y0, box_x1, box_y1, head_x, head_y, head_z,
                                 centroid_x, centroid_y, centroid_z, visible_fraction, distance,
-                                bearing_deg, orientation_deg, score)
+                                bearing_deg, orientation_deg, score, mask_value)
         VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18,
-                ?19, ?20))sql"),
+                ?19, ?20, ?21))sql"),
       insert_hand_(db,
                    "INSERT INTO hands (detection_id, side, x, y, z, u, v) "
                    "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)") {}
@@ -286,7 +286,7 @@ void RecordingWriter::InsertFrame(const FrameEntry& entry) {
   const int64_t frame_id = sqlite::LastInsertId(db_);
   if (!entry.crop_pose) {
     for (const PersonObservation& observation : entry.persons)
-      InsertDetection(frame_id, observation);
+      InsertDetection(frame_id, observation, !entry.mask.empty());
     return;
   }
   // A crop's pose describes its one person: the frame's observation, or else the recording's
@@ -295,15 +295,24 @@ void RecordingWriter::InsertFrame(const FrameEntry& entry) {
   if (entry.persons.size() == 1) {
     observation = entry.persons.front();
   } else {
-    for (const PersonObservation& other : entry.persons) InsertDetection(frame_id, other);
+    for (const PersonObservation& other : entry.persons) InsertDetection(frame_id, other, false);
     if (entry.persons.empty() && index_.persons.size() == 1)
       observation.person_code = index_.persons[0].code;
   }
   MergeCropPose(observation, *entry.crop_pose);
-  InsertDetection(frame_id, observation);
+  InsertDetection(frame_id, observation, false);
 }
 
-void RecordingWriter::InsertDetection(int64_t frame_id, const PersonObservation& given) {
+// A mask holds the 1-based position of the person in the recording's person list.
+std::optional<int> RecordingWriter::MaskValue(const std::string& raw_code) const {
+  for (size_t i = 0; i < index_.persons.size(); ++i) {
+    if (index_.persons[i].code == raw_code) return static_cast<int>(i + 1);
+  }
+  return std::nullopt;
+}
+
+void RecordingWriter::InsertDetection(int64_t frame_id, const PersonObservation& given,
+                                      bool frame_has_mask) {
   PersonObservation converted;
   if (given.camera_frame && camera_to_world_) converted = ToWorld(given, *camera_to_world_);
   const PersonObservation& observation = given.camera_frame && camera_to_world_ ? converted : given;
@@ -334,6 +343,7 @@ void RecordingWriter::InsertDetection(int64_t frame_id, const PersonObservation&
       .Bind(18, bearing)
       .Bind(19, Finite(observation.orientation_deg))
       .Bind(20, std::nullopt)
+      .Bind(21, frame_has_mask ? MaskValue(observation.person_code) : std::nullopt)
       .Run();
   InsertHands(sqlite::LastInsertId(db_), observation.hands);
 }

@@ -38,7 +38,8 @@ class RecordingWriter {
   // Camera-frame ground truth is converted with the recording's extrinsics; without them it is
   // kept as given (coordinates = 'camera'): a made-up transform would put wrong numbers in world
   // columns.
-  void InsertDetection(int64_t frame_id, const PersonObservation& given);
+  void InsertDetection(int64_t frame_id, const PersonObservation& given, bool frame_has_mask);
+  std::optional<int> MaskValue(const std::string& raw_code) const;
   void InsertHands(int64_t detection_id, const std::vector<Hand>& hands);
   void InsertLabels();
   void InsertTrueAttributes();

@@ -126,15 +126,20 @@ int Attribute(const std::map<std::string, int>& attributes, const std::string& n
 }
 
 // One line of groundtruth.txt in the real file's column order.
+// One line of groundtruth.txt in the 12 columns of the real file; absent attributes are 0.
+std::string GroundtruthLine(int id, const std::map<std::string, int>& labels, int age, bool glasses,
+                            bool hat) {
+  std::ostringstream line;
+  line << id << '\t' << (Attribute(labels, "gender") == 1 ? "male" : "female") << '\t' << age
+       << "   0   " << (glasses ? 1 : 0) << "   " << Attribute(labels, "jacket") << "   "
+       << (hat ? 1 : 0) << "   0   0   " << Attribute(labels, "long_sleeves") << "   "
+       << Attribute(labels, "long_hair") << "   " << Attribute(labels, "long_trousers") << '\n';
+  return line.str();
+}
+
 std::string GroundtruthLine(int id, const synth::PersonSpec& p,
                             const std::map<std::string, int>& labels) {
-  std::ostringstream line;
-  line << id << '\t' << (Attribute(labels, "gender") == 1 ? "male" : "female") << '\t' << p.age
-       << "   0   " << (p.appearance.glasses ? 1 : 0) << "   " << Attribute(labels, "jacket")
-       << "   " << (p.appearance.hat ? 1 : 0) << "   0   0   " << Attribute(labels, "long_sleeves")
-       << "   " << Attribute(labels, "long_hair") << "   " << Attribute(labels, "long_trousers")
-       << '\n';
-  return line.str();
+  return GroundtruthLine(id, labels, p.age, p.appearance.glasses, p.appearance.hat);
 }
 
 constexpr const char* kGroundtruthHeader =
@@ -215,6 +220,13 @@ void SrlLayoutWriter::WriteGroundtruth(const std::vector<synth::PersonSpec>& per
   }
   WriteTextFile(root_ / "groundtruth.txt", majority);
   WriteTextFile(root_ / "groundtruth_true.txt", truth);
+}
+
+void SrlLayoutWriter::WriteGroundtruth(const std::vector<SrlGroundtruthRow>& rows) const {
+  std::string text = kGroundtruthHeader;
+  for (const SrlGroundtruthRow& row : rows)
+    text += GroundtruthLine(row.number, row.labels, row.age, false, false);
+  WriteTextFile(root_ / "groundtruth.txt", text);
 }
 
 }  // namespace tessera

@@ -30,6 +30,14 @@ using PersonLabels = std::map<std::string, std::map<std::string, int>>;
 PersonLabels MajorityLabels(const std::vector<synth::PersonSpec>& persons,
                             const std::vector<synth::SimulatedVote>& votes);
 
+// A person's line of groundtruth.txt when the labels come from a project (age unknown: 0;
+// glasses and hat, which Tessera does not label by default, 0).
+struct SrlGroundtruthRow {
+  int number = 0;  // person_XXX
+  int age = 0;
+  std::map<std::string, int> labels;  // attribute -> 0/1; absent attributes are written as 0
+};
+
 // The SRL Human Attribute layout (../shared/realdata/README.md): kinect2/clouds/person_XXX/
 // person_XXX_S_F_cloud.pcd and _pose.txt, groundtruth.txt with the 12 columns of the real file.
 // Persons are numbered by their position in the population (person_001, ...), as SRL numbers them.
@@ -43,6 +51,7 @@ class SrlLayoutWriter {
   // groundtruth.txt from `labels` (the annotators' majority), groundtruth_true.txt from the truth.
   void WriteGroundtruth(const std::vector<synth::PersonSpec>& persons,
                         const PersonLabels& labels) const;
+  void WriteGroundtruth(const std::vector<SrlGroundtruthRow>& rows) const;
 
  private:
   std::filesystem::path root_;

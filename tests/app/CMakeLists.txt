@@ -1,7 +1,25 @@
 tessera_add_test(tessera_jobs_test
   SOURCES check_frames_test.cc import_job_test.cc render_frame_job_test.cc synth_job_test.cc
+          votes_job_test.cc labels_job_test.cc
   LIBS tessera_jobs SQLite::SQLite3 nlohmann_json::nlohmann_json)
 tessera_add_test(tessera_cli_test
-  SOURCES cli_test.cc cli_runner.cc
+  SOURCES cli_test.cc cli_votes_test.cc cli_labels_test.cc cli_runner.cc
   LIBS tessera_io SQLite::SQLite3)
 add_dependencies(tessera_cli_test tessera)
+
+# The export tests share one generated project (the tiny synthetic set with its votes), made once
+# per CTest run by a fixture test; tests that change it work on a copy of the database.
+set(TESSERA_TINY_PROJECT_DIR ${CMAKE_BINARY_DIR}/test_data/tiny_project)
+add_test(NAME tiny_project_fixture
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make_tiny_project.sh $<TARGET_FILE:tessera>
+                 ${CMAKE_SOURCE_DIR} ${TESSERA_TINY_PROJECT_DIR})
+set_tests_properties(tiny_project_fixture PROPERTIES FIXTURES_SETUP tiny_project)
+add_executable(tessera_export_test export_job_test.cc cli_export_test.cc cli_runner.cc)
+target_link_libraries(tessera_export_test PRIVATE tessera_jobs tessera_test_support GTest::gtest
+                      GTest::gtest_main)
+target_compile_definitions(tessera_export_test PRIVATE
+  TESSERA_TINY_PROJECT_DIR="${TESSERA_TINY_PROJECT_DIR}")
+tessera_target_warnings(tessera_export_test)
+add_dependencies(tessera_export_test tessera)
+gtest_discover_tests(tessera_export_test DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS app FIXTURES_REQUIRED tiny_project)

@@ -16,18 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int Lines(const std::string& text) {
-  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
-}
-
-// A bad-input failure: status 2, exactly one line on stderr of our form, naming `what`.
-void ExpectInputError(const CliRun& run, const std::string& what) {
-  EXPECT_EQ(run.status, 2) << run.err;
-  EXPECT_EQ(Lines(run.err), 1) << run.err;
-  EXPECT_EQ(run.err.rfind("tessera: error: ", 0), 0u) << run.err;
-  EXPECT_NE(run.err.find(what), std::string::npos) << run.err;
-}
-
 class CliTest : public ::testing::Test {
  protected:
   void SetUp() override {

@@ -23,6 +23,6 @@ tessera_add_test(core_synth_recording_test
   LIBS tessera_core
   LABELS core)
 tessera_add_test(core_labels_test
-  SOURCES labels/agreement_test.cc
+  SOURCES labels/agreement_test.cc labels/label_table_test.cc
   LIBS tessera_core
   LABELS core)

@@ -5,5 +5,9 @@ tessera_add_test(tessera_db_tests
           project_database_test.cc
           recording_import_test.cc
           votes_test.cc
+          persons_test.cc
+          vote_import_test.cc
+          vote_csv_test.cc
+          labels_test.cc
   LIBS tessera_io SQLite::SQLite3
   LABELS io)

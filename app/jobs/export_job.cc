@@ -1,0 +1,325 @@
+#include "app/jobs/export_job.h"
+
+#include <algorithm>
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <thread>
+
+#include "app/jobs/export_samples.h"
+#include "app/jobs/labels_job.h"
+#include "core/labels/label_table.h"
+#include "core/util/error.h"
+#include "io/dataset/dataset_file.h"
+#include "io/files/output_file.h"
+#include "tessera/git_commit.h"
+#include "tessera/version.h"
+
+namespace tessera {
+namespace fs = std::filesystem;
+
+namespace {
+
+bool Contains(const auto& list, const auto& value) {
+  return list.empty() || std::find(list.begin(), list.end(), value) != list.end();
+}
+
+// The SRL sequence of a frame: the file's own number, else the one in an "srl_N" sequence kind.
+int SequenceOf(const RecordingRow& recording, const FrameRow& frame) {
+  if (frame.entry.sequence) return *frame.entry.sequence;
+  const std::string& kind = recording.sequence_kind;
+  if (kind.size() == 5 && kind.rfind("srl_", 0) == 0 && kind[4] >= '1' && kind[4] <= '9')
+    return kind[4] - '0';
+  return -1;
+}
+
+std::vector<std::string> ChosenAttributes(const ProjectDatabase& db,
+                                          const std::vector<std::string>& wanted) {
+  std::vector<std::string> names;
+  for (const AttributeRow& a : db.Attributes()) names.push_back(a.name);
+  if (wanted.empty()) return names;
+  for (const std::string& name : wanted) {
+    if (std::find(names.begin(), names.end(), name) == names.end())
+      throw InputError("--attribute", "there is no attribute '" + name + "' in the project");
+  }
+  return wanted;
+}
+
+void AddFramesOf(const ProjectDatabase& db, const ExportOptions& options,
+                 const RecordingRow& recording, ExportPlan& plan) {
+  FrameFilter filter;
+  filter.recording_id = recording.id;
+  const int step = options.StepFor(recording.sequence_kind);
+  // Every frame counts towards the step, with persons or not, so the step is one of time; frames
+  // are counted per SRL sequence, so a step keeps the same share of each.
+  std::map<int, int64_t> seen;
+  for (FrameRow& frame : db.Frames(filter)) {
+    const int sequence = SequenceOf(recording, frame);
+    if (!Contains(options.sequences, sequence)) continue;
+    if (seen[sequence]++ % step != 0) continue;
+    if (frame.persons == 0) continue;
+    ExportFrame item{&recording, std::move(frame), {}};
+    for (DetectionRow& d : db.Detections(item.frame.id)) {
+      ++plan.detections;
+      if (!Contains(options.sources, d.source)) {
+        ++plan.skipped_source;
+      } else if (d.person_code.empty()) {
+        ++plan.skipped_unassigned;
+      } else if (d.observation.distance && *d.observation.distance < options.min_distance) {
+        ++plan.skipped_near;
+      } else {
+        item.detections.push_back(std::move(d));
+      }
+    }
+    if (!item.detections.empty()) plan.frames.push_back(std::move(item));
+  }
+}
+
+nlohmann::json OptionsJson(const ExportOptions& options, const ExportPlan& plan) {
+  nlohmann::json sources = nlohmann::json::array();
+  for (DetectionSource s : options.sources) sources.push_back(ToString(s));
+  nlohmann::json steps = nlohmann::json::object();
+  for (const RecordingRow& r : plan.recordings)
+    steps[r.sequence_kind] = options.StepFor(r.sequence_kind);
+  return {{"sources", sources},
+          {"recordings", options.recordings},
+          {"sequence_kinds", options.sequence_kinds},
+          {"sequences", options.sequences},
+          {"frame_steps", steps},
+          {"default_step", options.default_step},
+          {"min_distance", options.min_distance},
+          {"attributes", plan.attributes},
+          {"min_votes", options.min_votes},
+          {"blur_faces", options.blur_faces},
+          {"floor_margin_m", options.cut_out.floor_margin_m},
+          {"region_radius_m", options.cut_out.region_radius_m},
+          {"keep_radius_m", options.cut_out.keep_radius_m}};
+}
+
+std::vector<DatasetPerson> PersonsOf(const ProjectDatabase& db, const ExportPlan& plan,
+                                     const std::vector<AttributeLabels>& labels) {
+  std::set<std::string> codes;
+  for (const ExportFrame& f : plan.frames)
+    for (const DetectionRow& d : f.detections) codes.insert(d.person_code);
+  std::vector<DatasetPerson> persons;
+  for (const PersonRow& row : db.Persons()) {
+    if (!codes.count(row.code)) continue;
+    DatasetPerson person{row.code, row.subject, row.dataset, {}, {}, {}, {}};
+    for (const AttributeLabels& attribute : labels) {
+      const auto it = std::find_if(attribute.persons.begin(), attribute.persons.end(),
+                                   [&](const PersonLabel& p) { return p.person == row.code; });
+      if (it == attribute.persons.end()) throw std::logic_error("labels miss " + row.code);
+      person.labels.push_back(static_cast<int8_t>(it->label));
+      person.votes.push_back({static_cast<uint16_t>(it->counts.yes),
+                              static_cast<uint16_t>(it->counts.no),
+                              static_cast<uint16_t>(it->counts.unsure)});
+      person.basis.push_back(static_cast<int8_t>(it->basis));
+      person.truth.push_back(static_cast<int8_t>(it->truth.value_or(-1)));
+    }
+    persons.push_back(std::move(person));
+  }
+  return persons;
+}
+
+// Decodes frames on worker threads and hands their samples over in frame order, with a bounded
+// number of frames in flight.
+class OrderedDecoder {
+ public:
+  OrderedDecoder(const ExportPlan& plan, const ExportOptions& options, int threads,
+                 std::stop_token stop)
+      : plan_(plan), options_(options), window_(2 * static_cast<size_t>(threads) + 2) {
+    for (int i = 0; i < threads; ++i) workers_.emplace_back([this, stop] { Work(stop); });
+  }
+  ~OrderedDecoder() {
+    {
+      std::lock_guard lock(mutex_);
+      closing_ = true;
+    }
+    changed_.notify_all();
+    for (std::thread& w : workers_) w.join();
+  }
+
+  // The samples of frame `index`, waiting for them; rethrows a worker's failure.
+  std::vector<DatasetSample> Take(size_t index) {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [&] { return failure_ || done_.count(index) > 0; });
+    if (failure_) std::rethrow_exception(failure_);
+    std::vector<DatasetSample> samples = std::move(done_[index]);
+    done_.erase(index);
+    taken_ = index + 1;
+    changed_.notify_all();
+    return samples;
+  }
+
+ private:
+  void Work(std::stop_token stop) {
+    while (true) {
+      size_t index = 0;
+      {
+        std::unique_lock lock(mutex_);
+        changed_.wait(lock, [&] { return closing_ || failure_ || next_ < taken_ + window_; });
+        if (closing_ || failure_ || next_ >= plan_.frames.size()) return;
+        index = next_++;
+      }
+      try {
+        ThrowIfStopped(stop);
+        std::vector<DatasetSample> samples = SamplesOfFrame(plan_.frames[index], options_);
+        std::lock_guard lock(mutex_);
+        done_.emplace(index, std::move(samples));
+      } catch (...) {
+        std::lock_guard lock(mutex_);
+        if (!failure_) failure_ = std::current_exception();
+      }
+      changed_.notify_all();
+    }
+  }
+
+  const ExportPlan& plan_;
+  const ExportOptions& options_;
+  const size_t window_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  size_t next_ = 0, taken_ = 0;
+  bool closing_ = false;
+  std::exception_ptr failure_;
+  std::map<size_t, std::vector<DatasetSample>> done_;
+  std::vector<std::thread> workers_;
+};
+
+int ThreadCount(const ExportOptions& options, size_t frames) {
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int wanted = options.threads > 0 ? options.threads : cores;
+  return std::max(1, std::min(wanted, static_cast<int>(std::max<size_t>(1, frames))));
+}
+
+}  // namespace
+
+void ExportOptions::Check() const {
+  if (project.empty()) throw InputError("--project", "is required");
+  if (out.empty()) throw InputError("OUT", "is required");
+  if (default_step < 1) throw InputError("--frame-step", "must be 1 or more");
+  for (const auto& [kind, step] : frame_steps) {
+    if (step < 1) throw InputError("--frame-step", "the step of '" + kind + "' must be 1 or more");
+  }
+  if (!(min_distance >= 0.0)) throw InputError("--min-distance", "must be 0 or more metres");
+  if (min_votes < 1) throw InputError("--min-votes", "must be 1 or more");
+  if (threads < 0) throw InputError("--threads", "must be 0 (one per core) or more");
+  if (gzip_level < 0 || gzip_level > 9) throw InputError("--gzip", "must be 0 to 9");
+  if (sources.empty()) throw InputError("--source", "needs at least one detection source");
+  CheckOutputPath(out);
+  std::error_code ec;
+  if (fs::exists(out, ec) && !force)
+    throw InputError(out, "exists already; choose a new name or pass --force");
+  if (layout == ExportLayout::kSrl && fs::exists(out, ec))
+    throw InputError(out, "exists already; the SRL layout is written to a new folder");
+}
+
+int ExportOptions::StepFor(const std::string& sequence_kind) const {
+  const auto it = frame_steps.find(sequence_kind);
+  return it != frame_steps.end() ? it->second : default_step;
+}
+
+ExportPlan PlanExport(const ProjectDatabase& db, const ExportOptions& options) {
+  ExportPlan plan;
+  plan.attributes = ChosenAttributes(db, options.attributes);
+  const std::vector<RecordingRow> all = db.Recordings();
+  for (int64_t id : options.recordings) {
+    if (std::none_of(all.begin(), all.end(), [&](const RecordingRow& r) { return r.id == id; }))
+      throw InputError("--recording", "there is no recording " + std::to_string(id));
+  }
+  for (const RecordingRow& r : all) {
+    if (!Contains(options.recordings, r.id) || !Contains(options.sequence_kinds, r.sequence_kind))
+      continue;
+    if (!r.frames_are_crops && (!r.camera_to_world || !r.intrinsics)) {
+      plan.warnings.push_back("recording " + std::to_string(r.id) +
+                              " has no extrinsics or intrinsics: left out");
+      continue;
+    }
+    plan.recordings.push_back(r);
+  }
+  // Frames point at their recording: fill the list only once it no longer moves.
+  for (const RecordingRow& r : plan.recordings) AddFramesOf(db, options, r, plan);
+  return plan;
+}
+
+ExportResult RunExport(const ExportOptions& options, ProgressSink& progress, std::stop_token stop) {
+  options.Check();
+  const auto db = ProjectDatabase::Open(options.project, ProjectDatabase::Access::kRead);
+  ExportResult result;
+  result.out = options.out;
+  progress.Report("planning", 0, 0);
+  result.plan = PlanExport(db, options);
+  const ExportPlan& plan = result.plan;
+  const std::vector<AttributeLabels> labels =
+      ComputeLabels(LoadLabelInputs(db, plan.attributes, options.min_votes));
+  std::vector<DatasetPerson> persons = PersonsOf(db, plan, labels);
+  result.persons = static_cast<int64_t>(persons.size());
+
+  if (options.layout == ExportLayout::kSrl) {
+    ExportSrlLayout(options, plan, persons, labels, progress, stop, result);
+    return result;
+  }
+
+  DatasetHeader header;
+  header.attributes = plan.attributes;
+  header.source_project = fs::absolute(options.project).lexically_normal().string();
+  header.tool_version = std::string(TESSERA_VERSION) + " (" + TESSERA_GIT_COMMIT + ")";
+  header.export_options_json = OptionsJson(options, plan).dump();
+  std::vector<AttributeAgreement> agreement;
+  for (const AttributeLabels& a : labels) agreement.push_back(a.agreement);
+
+  WriteAtomically(options.out, [&](const fs::path& temp) {
+    // The user knows the file by its name, not by the temporary one.
+    try {
+      WriteDataset(temp, header, std::move(persons), agreement, options, plan, progress, stop,
+                   result);
+    } catch (const InputError& e) {
+      if (e.where() != temp.string()) throw;
+      throw InputError(options.out, e.what());
+    }
+  });
+  return result;
+}
+
+void WriteDataset(const fs::path& temp, const DatasetHeader& header,
+                  std::vector<DatasetPerson> persons,
+                  const std::vector<AttributeAgreement>& agreement, const ExportOptions& options,
+                  const ExportPlan& plan, ProgressSink& progress, std::stop_token stop,
+                  ExportResult& result) {
+  {
+    DatasetWriterOptions writer_options;
+    writer_options.gzip_level = options.gzip_level;
+    writer_options.compression_threads = 1;
+    DatasetWriter writer(temp, header, std::move(persons), writer_options);
+    DecodeInOrder(plan, options, progress, stop, result,
+                  [&](const DatasetSample& sample) { writer.Append(sample); });
+    writer.Finish(agreement);
+    result.samples = writer.samples();
+    result.points = writer.points();
+  }
+}
+
+void DecodeInOrder(const ExportPlan& plan, const ExportOptions& options, ProgressSink& progress,
+                   std::stop_token stop, ExportResult& result,
+                   const std::function<void(const DatasetSample&)>& take) {
+  OrderedDecoder decoder(plan, options, ThreadCount(options, plan.frames.size()), stop);
+  for (size_t i = 0; i < plan.frames.size(); ++i) {
+    for (const DatasetSample& sample : decoder.Take(i)) {
+      if (sample.cloud.size() == 0) {
+        ++result.skipped_empty;
+        continue;
+      }
+      take(sample);
+    }
+    ++result.frames;
+    progress.Report("exporting frames", result.frames, static_cast<int64_t>(plan.frames.size()));
+    ThrowIfStopped(stop);
+  }
+}
+
+}  // namespace tessera
