@@ -86,15 +86,29 @@ void RegisterExport(CLI::App& app, Context& context) {
       ->required();
   cmd->add_option("--layout", args->layout, "hdf5 (default) or srl")
       ->check(CLI::IsMember({"hdf5", "srl"}));
-  cmd->add_option("--source", args->sources,
-                  "detection sources to export: ground_truth (default), manual, detector");
-  cmd->add_option("--recording", o.recordings, "recording ids (default: all)");
-  cmd->add_option("--sequence-kind", o.sequence_kinds, "sequence kinds, e.g. srl_2 home");
-  cmd->add_option("--sequence", o.sequences, "SRL sequence numbers 1-4");
+  cmd->add_option(
+         "--source", args->sources,
+         "detection sources, repeated or comma-separated: ground_truth (default), manual, detector")
+      ->delimiter(',')
+      ->allow_extra_args(false);
+  cmd->add_option("--recording", o.recordings,
+                  "recording ids, repeated or comma-separated (default: all)")
+      ->delimiter(',')
+      ->allow_extra_args(false);
+  cmd->add_option("--sequence-kind", o.sequence_kinds, "sequence kinds, e.g. srl_2 home")
+      ->delimiter(',')
+      ->allow_extra_args(false);
+  cmd->add_option("--sequence", o.sequences, "SRL sequence numbers 1-4")
+      ->delimiter(',')
+      ->allow_extra_args(false);
   cmd->add_option("--frame-step", args->steps,
-                  "every N-th frame: N for all, KIND=N per sequence kind (default 1)");
+                  "every N-th frame: N for all, KIND=N per sequence kind (default 1)")
+      ->delimiter(',')
+      ->allow_extra_args(false);
   cmd->add_option("--min-distance", o.min_distance, "leave out detections nearer (metres)");
-  cmd->add_option("--attribute", o.attributes, "attributes to label (default: all)");
+  cmd->add_option("--attribute", o.attributes, "attributes to label (default: all)")
+      ->delimiter(',')
+      ->allow_extra_args(false);
   cmd->add_option("--min-votes", o.min_votes, "yes/no votes a label needs (default 2)");
   cmd->add_flag("--blur-faces", o.blur_faces, "blur the head region of RGB crops and colours");
   cmd->add_flag("--force", o.force, "replace an existing file once the new one is complete");

@@ -120,6 +120,16 @@ AttributeAgreement Agreement(const std::vector<std::string>& annotators,
 
 }  // namespace
 
+int ControlCoin(const std::string& person, uint64_t seed) {
+  // FNV-1a of the code, then SplitMix64's finaliser: stable across platforms and runs.
+  uint64_t h = 0xcbf29ce484222325ull;
+  for (const char c : person) h = (h ^ static_cast<uint8_t>(c)) * 0x100000001b3ull;
+  uint64_t z = h ^ (seed + 0x9e3779b97f4a7c15ull);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return static_cast<int>((z ^ (z >> 31)) & 1u);
+}
+
 const char* ToString(LabelBasis basis) {
   switch (basis) {
     case LabelBasis::kVotes:
@@ -128,6 +138,8 @@ const char* ToString(LabelBasis basis) {
       return "adjudication";
     case LabelBasis::kReference:
       return "reference";
+    case LabelBasis::kControl:
+      return "control";
   }
   return "votes";
 }
@@ -226,7 +238,11 @@ std::vector<AttributeLabels> ComputeLabels(const LabelInputs& inputs) {
       label.conflict = label.counts.yes > 0 && label.counts.no > 0;
       label.entropy = VoteEntropy(label.counts);
       label.label = label.vote_label;
-      if (const LabelDecision* d = adjudication[a][p]) {
+      if (inputs.attributes[a] == inputs.control_attribute) {
+        label.label = ControlCoin(label.person, inputs.control_seed);
+        label.basis = LabelBasis::kControl;
+        label.decided_by = "coin";
+      } else if (const LabelDecision* d = adjudication[a][p]) {
         label.label = d->value;
         label.basis = LabelBasis::kAdjudication;
         label.decided_by = d->source;

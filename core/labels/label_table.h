@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -37,7 +38,14 @@ struct LabelInputs {
   std::vector<LabelDecision> reference_labels;
   std::vector<LabelDecision> ground_truth;
   int min_votes = 2;  // yes/no votes a majority needs
+  // The control attribute (DESIGN.md, Attributes): its label is a seeded per-person coin flip,
+  // whatever the votes, so an evaluation that learns it shows a leak. Empty: none.
+  std::string control_attribute = "random_label";
+  uint64_t control_seed = 0;
 };
+
+// The control attribute's label of a person: 1 or 0, from the person code and the seed alone.
+int ControlCoin(const std::string& person, uint64_t seed);
 
 struct VoteCounts {
   int yes = 0, no = 0, unsure = 0;
@@ -45,8 +53,8 @@ struct VoteCounts {
 };
 
 // How a person's label was reached.
-enum class LabelBasis { kVotes, kAdjudication, kReference };
-const char* ToString(LabelBasis basis);  // "votes", "adjudication", "reference"
+enum class LabelBasis { kVotes, kAdjudication, kReference, kControl };
+const char* ToString(LabelBasis basis);  // "votes", "adjudication", "reference", "control"
 
 struct PersonLabel {
   std::string person;

@@ -51,8 +51,8 @@ struct DatasetPerson {
   std::string dataset;
   std::vector<int8_t> labels;                  // codes 1, 0, -1, -2
   std::vector<std::array<uint16_t, 3>> votes;  // yes, no, unsure
-  std::vector<int8_t> basis;                   // LabelBasis: 0 votes, 1 adjudication, 2 reference
-  std::vector<int8_t> truth;                   // ground truth 1 / 0, -1 when unknown
+  std::vector<int8_t> basis;  // LabelBasis: 0 votes, 1 adjudication, 2 reference, 3 control
+  std::vector<int8_t> truth;  // ground truth 1 / 0, -1 when unknown
 };
 
 struct DatasetHeader {

@@ -4,7 +4,8 @@ sqlite3 only, no Tessera code. usage: check_dataset.py DATASET.h5 PROJECT.db SKI
 
 Checks the sample count against the project's detections, the offsets against the clouds, every
 label against the majority of the project's votes (DESIGN.md's rule: at least 2 yes/no votes,
-1 yes, 0 no, -1 too few, -2 tie; adjudications and reference labels override), and that the
+1 yes, 0 no, -1 too few, -2 tie; adjudications and reference labels override; random_label is
+the seeded coin), and that the
 crops are centred on the person's axis with the feet at z = 0.
 """
 import sqlite3
@@ -27,6 +28,20 @@ def majority(yes, no, min_votes=2):
     return 1 if yes > no else 0
 
 
+M64 = (1 << 64) - 1
+
+
+def control_coin(person, seed=0):
+    """random_label, DESIGN.md's control: FNV-1a of the code, then SplitMix64's finaliser."""
+    h = 0xCBF29CE484222325
+    for c in person.encode():
+        h = ((h ^ c) * 0x100000001B3) & M64
+    z = h ^ ((seed + 0x9E3779B97F4A7C15) & M64)
+    z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & M64
+    z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & M64
+    return (z ^ (z >> 31)) & 1
+
+
 def project_labels(db, attribute):
     labels = {}
     for code, yes, no in db.execute(
@@ -38,7 +53,7 @@ def project_labels(db, attribute):
            GROUP BY p.id""",
         (attribute,),
     ):
-        labels[code] = majority(yes or 0, no or 0)
+        labels[code] = control_coin(code) if attribute == "random_label" else majority(yes or 0, no or 0)
     for table in ("reference_labels", "adjudications"):  # an adjudication wins over a reference
         for code, value in db.execute(
             f"""SELECT p.code, t.value FROM {table} t JOIN persons p ON p.id = t.person_id

@@ -69,6 +69,19 @@ TEST_F(CliExport, DatasetInfoCountsWhatWasExported) {
   EXPECT_NE(text.out.find("srl_1 / 1"), std::string::npos);
 }
 
+// A list option takes one value per use (or commas), so it never swallows OUT.
+TEST_F(CliExport, ListOptionsLeaveTheOutputNameAlone) {
+  const fs::path a = dir_ / "a.h5", b = dir_ / "b.h5";
+  ASSERT_EQ(
+      Run("export", "-q --sequence-kind srl_1 --sequence-kind home '" + a.string() + "'").status,
+      0);
+  ASSERT_EQ(Run("export", "-q --sequence-kind srl_1,home '" + b.string() + "'").status, 0);
+  const auto info =
+      nlohmann::json::parse(RunTessera("dataset info --json '" + a.string() + "'").out);
+  EXPECT_EQ(info["sequences"].size(), 2u);
+  EXPECT_EQ(ReadFileBytes(a), ReadFileBytes(b));
+}
+
 TEST_F(CliExport, BadInputIsOneLineAndChangesNothing) {
   ExpectInputError(Run("export", "'" + (dir_ / "missing" / "x.h5").string() + "'"), "missing");
   ExpectInputError(Run("export", "--attribute nope '" + (dir_ / "x.h5").string() + "'"), "nope");

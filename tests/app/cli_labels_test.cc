@@ -40,6 +40,9 @@ class CliLabels : public ::testing::Test {
     ASSERT_EQ(run.status, 0) << run.err;
     run = RunTessera("votes import --project " + Quote(project) + " " + Quote(synth / "votes.csv"));
     ASSERT_EQ(run.status, 0) << run.err;
+    run = RunTessera("attributes add --project " + Quote(project) +
+                     " wears_scarf --description 'a scarf round the neck'");
+    ASSERT_EQ(run.status, 0) << run.err;
   }
   static void TearDownTestSuite() { shared_.reset(); }
 
@@ -59,10 +62,10 @@ class CliLabels : public ::testing::Test {
   }
   void Vote(const std::string& annotator, const std::string& person, const std::string& value) {
     const CliRun run = Tessera("vote", "--annotator " + annotator + " --person " + person +
-                                           " --attribute random_label --value " + value);
+                                           " --attribute wears_scarf --value " + value);
     ASSERT_EQ(run.status, 0) << run.err;
   }
-  // The synthetic votes have none on random_label: these make a known queue.
+  // wears_scarf, a lab's own attribute, has no synthetic votes or truth: these make a known queue.
   //   person_001 yes yes (agree), person_002 yes (too few), person_003 yes no unsure,
   //   person_004 yes no (tie).
   void CastRandomLabelVotes() {
@@ -128,7 +131,7 @@ const nlohmann::json& PersonOf(const nlohmann::json& attribute, const std::strin
 TEST_F(CliLabels, JsonHoldsEveryPersonWithVotesTruthAndAgreement) {
   const nlohmann::json labels = Json("labels");
   EXPECT_EQ(labels["min_votes"], 2);
-  ASSERT_EQ(labels["attributes"].size(), 6u);
+  ASSERT_EQ(labels["attributes"].size(), 7u);  // the six defaults and wears_scarf
   const auto csv = CsvCounts();
   for (const auto& a : labels["attributes"]) {
     const std::string name = a["attribute"];
@@ -144,9 +147,9 @@ TEST_F(CliLabels, JsonHoldsEveryPersonWithVotesTruthAndAgreement) {
       EXPECT_EQ(p["votes"]["yes"], expected[0]) << name << " " << p["person"];
       EXPECT_EQ(p["votes"]["no"], expected[1]);
       EXPECT_EQ(p["votes"]["unsure"], expected[2]);
-      EXPECT_EQ(p["basis"], "votes");
+      EXPECT_EQ(p["basis"], name == "random_label" ? "control" : "votes");
       EXPECT_EQ(p["tie"], p["label"] == -2);
-      if (name != "random_label") {
+      if (name != "wears_scarf" && name != "random_label") {
         EXPECT_TRUE(p["truth"].is_number()) << name;
       }
     }
@@ -162,8 +165,8 @@ TEST_F(CliLabels, JsonHoldsEveryPersonWithVotesTruthAndAgreement) {
   EXPECT_EQ(gender["cohen_kappa"][0]["b"], "annotator_2");
   ASSERT_EQ(gender["annotation_error"].size(), 3u);
   EXPECT_EQ(gender["annotation_error"][0]["annotator"], "annotator_1");
-  EXPECT_TRUE(Attribute(labels, "random_label")["annotation_error"].empty());  // no truth
-  EXPECT_TRUE(Attribute(labels, "random_label")["fleiss_kappa"]["value"].is_null());
+  EXPECT_TRUE(Attribute(labels, "wears_scarf")["annotation_error"].empty());  // no truth
+  EXPECT_TRUE(Attribute(labels, "wears_scarf")["fleiss_kappa"]["value"].is_null());
 
   const nlohmann::json only = Json("labels", "--attribute jacket --attribute gender --min-votes 3");
   EXPECT_EQ(only["min_votes"], 3);
@@ -173,31 +176,31 @@ TEST_F(CliLabels, JsonHoldsEveryPersonWithVotesTruthAndAgreement) {
 
 TEST_F(CliLabels, TextListsConflictsFirstWithTheSummary) {
   CastRandomLabelVotes();
-  const CliRun run = Tessera("labels", "--attribute gender,random_label");
+  const CliRun run = Tessera("labels", "--attribute gender,wears_scarf");
   ASSERT_EQ(run.status, 0) << run.err;
   EXPECT_NE(run.out.find("gender: "), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("fleiss_kappa "), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("krippendorff_alpha "), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("cohen_kappa annotator_1/annotator_2 "), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("annotation error annotator_1 "), std::string::npos) << run.out;
-  const std::string random = run.out.substr(run.out.find("random_label: "));
+  const std::string random = run.out.substr(run.out.find("wears_scarf: "));
   EXPECT_EQ(random.find("tiny_person_001"), std::string::npos) << "agreeing votes are not listed";
   EXPECT_NE(random.find("tiny_person_004      tie"), std::string::npos) << random;
   EXPECT_NE(random.find("3 in conflict listed, 1 others not"), std::string::npos) << random;
 
-  const CliRun all = Tessera("labels", "--attribute random_label --all");
+  const CliRun all = Tessera("labels", "--attribute wears_scarf --all");
   ASSERT_EQ(all.status, 0) << all.err;
   const auto at = [&](const std::string& code) { return all.out.find(code + " "); };
   ASSERT_NE(at("tiny_person_001"), std::string::npos) << all.out;
   EXPECT_LT(at("tiny_person_004"), at("tiny_person_001")) << all.out;  // conflicts first
   EXPECT_LT(at("tiny_person_002"), at("tiny_person_001")) << all.out;
-  EXPECT_EQ(all.out.find(" truth"), std::string::npos) << "random_label has no truth";
+  EXPECT_EQ(all.out.find(" truth"), std::string::npos) << "wears_scarf has no truth";
   EXPECT_NE(Tessera("labels", "--attribute gender --all").out.find(" truth"), std::string::npos);
 }
 
 TEST_F(CliLabels, ConflictQueueByEntropyAndAdjudication) {
   CastRandomLabelVotes();
-  nlohmann::json queue = Json("conflicts", "--attribute random_label");
+  nlohmann::json queue = Json("conflicts", "--attribute wears_scarf");
   ASSERT_EQ(queue["conflicts"].size(), 3u) << queue.dump();
   EXPECT_EQ(queue["total"], 3);
   EXPECT_EQ(queue["conflicts"][0]["person"], "tiny_person_003");  // log2(3) bits
@@ -205,18 +208,18 @@ TEST_F(CliLabels, ConflictQueueByEntropyAndAdjudication) {
   EXPECT_EQ(queue["conflicts"][1]["label"], -2);
   EXPECT_EQ(queue["conflicts"][2]["person"], "tiny_person_002");  // too few, 0 bits
   EXPECT_EQ(queue["conflicts"][2]["label"], -1);
-  EXPECT_EQ(Json("conflicts", "--attribute random_label --limit 1")["conflicts"].size(), 1u);
-  const CliRun text = Tessera("conflicts", "--attribute random_label");
+  EXPECT_EQ(Json("conflicts", "--attribute wears_scarf --limit 1")["conflicts"].size(), 1u);
+  const CliRun text = Tessera("conflicts", "--attribute wears_scarf");
   EXPECT_NE(text.out.find("3 conflicts"), std::string::npos) << text.out;
 
   CliRun run = Tessera("adjudicate",
-                       "--person tiny_person_003 --attribute random_label --value no "
+                       "--person tiny_person_003 --attribute wears_scarf --value no "
                        "--adjudicator judge --note 'looked again'");
   ASSERT_EQ(run.status, 0) << run.err;
-  queue = Json("conflicts", "--attribute random_label");
+  queue = Json("conflicts", "--attribute wears_scarf");
   ASSERT_EQ(queue["conflicts"].size(), 2u);
   EXPECT_EQ(queue["conflicts"][0]["person"], "tiny_person_004");
-  const auto labels = Json("labels", "--attribute random_label");
+  const auto labels = Json("labels", "--attribute wears_scarf");
   const auto& p3 = PersonOf(labels["attributes"][0], "tiny_person_003");
   EXPECT_EQ(p3["label"], 0);
   EXPECT_EQ(p3["basis"], "adjudication");
@@ -226,10 +229,10 @@ TEST_F(CliLabels, ConflictQueueByEntropyAndAdjudication) {
 
   run =
       Tessera("adjudicate",
-              "--person tiny_person_003 --attribute random_label --value none --adjudicator judge");
+              "--person tiny_person_003 --attribute wears_scarf --value none --adjudicator judge");
   ASSERT_EQ(run.status, 0) << run.err;
   EXPECT_NE(run.out.find("withdrawn"), std::string::npos) << run.out;
-  EXPECT_EQ(Json("conflicts", "--attribute random_label")["total"], 3);
+  EXPECT_EQ(Json("conflicts", "--attribute wears_scarf")["total"], 3);
 }
 
 TEST_F(CliLabels, BadInputIsOneLineAndChangesNothing) {

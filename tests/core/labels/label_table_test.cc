@@ -142,6 +142,27 @@ TEST(LabelTable, GroundTruthIsKeptBesideAndNeverCounted) {
   EXPECT_TRUE(labels[0].agreement.annotators.size() == 1u);
 }
 
+TEST(LabelTable, TheControlAttributeIsASeededCoinWhateverTheVotes) {
+  LabelInputs inputs = Inputs({{"p1", "a", "x", Y}, {"p1", "a", "y", Y}});
+  inputs.control_attribute = "a";
+  for (int i = 0; i < 200; ++i) inputs.persons.push_back("q" + std::to_string(i));
+  const auto labels = ComputeLabels(inputs);
+  int yes = 0;
+  for (const PersonLabel& p : labels[0].persons) {
+    EXPECT_EQ(p.basis, LabelBasis::kControl);
+    EXPECT_EQ(p.label, ControlCoin(p.person, 0));
+    yes += p.label;
+  }
+  EXPECT_EQ(Person(labels[0], "p1").counts.yes, 2);  // votes are still counted, never decide
+  EXPECT_NEAR(yes, 101.5, 3 * 7.1);                  // a fair coin: 203 persons, sd 7.1
+  inputs.control_seed = 1;
+  int changed = 0;
+  for (const PersonLabel& p : ComputeLabels(inputs)[0].persons)
+    changed += p.label != ControlCoin(p.person, 0);
+  EXPECT_GT(changed, 60);  // another seed, another coin
+  EXPECT_TRUE(ConflictQueue(labels).empty());
+}
+
 // Three annotators on five persons (y yes, n no, u unsure, . none):
 //        x  y  z    truth   reference
 //   p1   y  y  y    1

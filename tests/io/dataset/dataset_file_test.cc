@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <sys/mount.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <csignal>
@@ -496,14 +498,19 @@ TEST(DatasetFileTest, WriteFailureBecomesAnInputErrorAndLeaksNothing) {
   }
 }
 
-// A real full disk: set TESSERA_FULL_DISK_DIR to a small tmpfs (e.g. `mount -t tmpfs -o size=2m
-// tmpfs /mnt/full`).
+// A real full disk: a 1 MiB tmpfs of the test's own. Mounting needs root (CI runs as root); the
+// test skips otherwise.
 TEST(DatasetFileTest, FullDiskBecomesAnInputError) {
-  const char* folder = std::getenv("TESSERA_FULL_DISK_DIR");
-  if (folder == nullptr || *folder == '\0') {
-    GTEST_SKIP() << "TESSERA_FULL_DISK_DIR is not set to a small tmpfs";
-  }
-  const fs::path path = fs::path(folder) / "full.h5";
+  testing::TempDir dir;
+  const fs::path folder = dir / "small_disk";
+  fs::create_directory(folder);
+  if (geteuid() != 0 || mount("tmpfs", folder.c_str(), "tmpfs", 0, "size=1m") != 0)
+    GTEST_SKIP() << "mounting a small tmpfs needs root";
+  struct Unmount {
+    fs::path folder;
+    ~Unmount() { umount(folder.c_str()); }
+  } unmount{folder};
+  const fs::path path = folder / "full.h5";
   for (const int threads : {0, 2}) {
     SCOPED_TRACE("threads " + std::to_string(threads));
     std::string message;
