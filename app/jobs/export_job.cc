@@ -197,6 +197,25 @@ int ThreadCount(const ExportOptions& options, size_t frames) {
   return std::max(1, std::min(wanted, static_cast<int>(std::max<size_t>(1, frames))));
 }
 
+// Writes the dataset file of the plan at `temp`.
+void WriteDataset(const fs::path& temp, const DatasetHeader& header,
+                  std::vector<DatasetPerson> persons,
+                  const std::vector<AttributeAgreement>& agreement, const ExportOptions& options,
+                  const ExportPlan& plan, ProgressSink& progress, std::stop_token stop,
+                  ExportResult& result) {
+  {
+    DatasetWriterOptions writer_options;
+    writer_options.gzip_level = options.gzip_level;
+    writer_options.compression_threads = 1;
+    DatasetWriter writer(temp, header, std::move(persons), writer_options);
+    DecodeInOrder(plan, options, progress, stop, result,
+                  [&](const DatasetSample& sample) { writer.Append(sample); });
+    writer.Finish(agreement);
+    result.samples = writer.samples();
+    result.points = writer.points();
+  }
+}
+
 }  // namespace
 
 void ExportOptions::Check() const {
@@ -284,24 +303,6 @@ ExportResult RunExport(const ExportOptions& options, ProgressSink& progress, std
     }
   });
   return result;
-}
-
-void WriteDataset(const fs::path& temp, const DatasetHeader& header,
-                  std::vector<DatasetPerson> persons,
-                  const std::vector<AttributeAgreement>& agreement, const ExportOptions& options,
-                  const ExportPlan& plan, ProgressSink& progress, std::stop_token stop,
-                  ExportResult& result) {
-  {
-    DatasetWriterOptions writer_options;
-    writer_options.gzip_level = options.gzip_level;
-    writer_options.compression_threads = 1;
-    DatasetWriter writer(temp, header, std::move(persons), writer_options);
-    DecodeInOrder(plan, options, progress, stop, result,
-                  [&](const DatasetSample& sample) { writer.Append(sample); });
-    writer.Finish(agreement);
-    result.samples = writer.samples();
-    result.points = writer.points();
-  }
 }
 
 void DecodeInOrder(const ExportPlan& plan, const ExportOptions& options, ProgressSink& progress,

@@ -22,13 +22,6 @@ void DecodeInOrder(const ExportPlan& plan, const ExportOptions& options, Progres
                    std::stop_token stop, ExportResult& result,
                    const std::function<void(const DatasetSample&)>& take);
 
-// Writes the dataset file of the plan at `temp`.
-void WriteDataset(const std::filesystem::path& temp, const DatasetHeader& header,
-                  std::vector<DatasetPerson> persons,
-                  const std::vector<AttributeAgreement>& agreement, const ExportOptions& options,
-                  const ExportPlan& plan, ProgressSink& progress, std::stop_token stop,
-                  ExportResult& result);
-
 // Writes the plan as the SRL Human Attribute layout (kinect2/clouds/person_XXX/..., groundtruth.txt
 // from the labels) into a new folder, renamed into place when complete.
 void ExportSrlLayout(const ExportOptions& options, const ExportPlan& plan,
