@@ -11,6 +11,8 @@ add_executable(tessera
   command_persons.cc
   command_labels.cc
   command_export.cc
+  command_features.cc
+  command_tessellations.cc
   command_help.cc
 )
 add_dependencies(tessera tessera_git_commit)

@@ -50,6 +50,10 @@ const std::vector<CommandHelp>& CommandTable() {
        "tessera conflicts --project lab.db --limit 20"},
       {"adjudicate", "decide a label over the votes (none withdraws)",
        "tessera adjudicate --person person_003 --attribute gender --value yes --adjudicator ana"},
+      {"features", "the 30 voxel features of Tables I and II in one voxel of a PCD cloud",
+       "tessera features person.pcd --voxel -0.3,-0.3,1.0,0.3,0.3,1.3 --json"},
+      {"tessellations", "the tessellations of the parent volume (Algorithm 1) and their voxels",
+       "tessera tessellations --box 0.6,0.6,1.8 --theta 0.1 --json"},
       {"help", "list every command with an example", "tessera help"},
   };
   return table;

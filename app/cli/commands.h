@@ -16,12 +16,14 @@ void RegisterRelink(CLI::App& app, Context& context);
 void RegisterWriteFixtures(CLI::App& app, Context& context);
 void RegisterSynth(CLI::App& app, Context& context);
 void RegisterAttributes(CLI::App& app, Context& context);  // attributes add|list
-void RegisterPersons(CLI::App& app, Context& context);  // persons list|assign|rename|merge|subject
-void RegisterVote(CLI::App& app, Context& context);     // vote
-void RegisterVotes(CLI::App& app, Context& context);    // votes import|export
-void RegisterLabels(CLI::App& app, Context& context);   // labels, conflicts, adjudicate
-void RegisterExport(CLI::App& app, Context& context);   // export
-void RegisterDataset(CLI::App& app, Context& context);  // dataset info
+void RegisterPersons(CLI::App& app, Context& context);   // persons list|assign|rename|merge|subject
+void RegisterVote(CLI::App& app, Context& context);      // vote
+void RegisterVotes(CLI::App& app, Context& context);     // votes import|export
+void RegisterLabels(CLI::App& app, Context& context);    // labels, conflicts, adjudicate
+void RegisterExport(CLI::App& app, Context& context);    // export
+void RegisterDataset(CLI::App& app, Context& context);   // dataset info
+void RegisterFeatures(CLI::App& app, Context& context);  // features
+void RegisterTessellations(CLI::App& app, Context& context);  // tessellations
 void RegisterHelp(CLI::App& app, Context& context);
 
 }  // namespace tessera::cli

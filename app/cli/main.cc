@@ -65,6 +65,8 @@ int main(int argc, char** argv) {
   cli::RegisterLabels(app, context);
   cli::RegisterExport(app, context);
   cli::RegisterDataset(app, context);
+  cli::RegisterFeatures(app, context);
+  cli::RegisterTessellations(app, context);
   cli::RegisterHelp(app, context);
   try {
     app.parse(argc, argv);

@@ -3,7 +3,8 @@ tessera_add_test(tessera_jobs_test
           votes_job_test.cc labels_job_test.cc
   LIBS tessera_jobs SQLite::SQLite3 nlohmann_json::nlohmann_json)
 tessera_add_test(tessera_cli_test
-  SOURCES cli_test.cc cli_votes_test.cc cli_labels_test.cc cli_runner.cc
+  SOURCES cli_test.cc cli_votes_test.cc cli_labels_test.cc cli_tessellations_test.cc
+          cli_features_test.cc cli_runner.cc
   LIBS tessera_io SQLite::SQLite3)
 add_dependencies(tessera_cli_test tessera)
 

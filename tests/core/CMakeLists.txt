@@ -26,3 +26,11 @@ tessera_add_test(core_labels_test
   SOURCES labels/agreement_test.cc labels/label_table_test.cc
   LIBS tessera_core
   LABELS core)
+tessera_add_test(core_tessellation_test
+  SOURCES tessellation/tessellation_test.cc
+  LIBS tessera_core
+  LABELS core)
+tessera_add_test(core_features_test
+  SOURCES features/voxel_features_test.cc
+  LIBS tessera_core
+  LABELS core)
