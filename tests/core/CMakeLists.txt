@@ -31,6 +31,6 @@ tessera_add_test(core_tessellation_test
   LIBS tessera_core
   LABELS core)
 tessera_add_test(core_features_test
-  SOURCES features/voxel_features_test.cc
+  SOURCES features/voxel_features_test.cc features/preprocess_test.cc
   LIBS tessera_core
   LABELS core)
