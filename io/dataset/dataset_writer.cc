@@ -127,7 +127,7 @@ class ChunkPipeline {
     ThrowIfFailed();
     ChunkJob* raw = job.get();
     order_.push_back(std::move(job));
-    todo_.push_back(raw);
+    pending_.push_back(raw);
     ++queued_;
     work_cv_.notify_one();
   }
@@ -154,7 +154,7 @@ class ChunkPipeline {
     write_cv_.notify_all();
     for (auto& worker : workers_) worker.join();
     writer_.join();
-    todo_.clear();
+    pending_.clear();
     for (auto& job : order_) Recycle(*job);
     order_.clear();
   }
@@ -180,10 +180,10 @@ class ChunkPipeline {
       ChunkJob* job = nullptr;
       {
         std::unique_lock lock(mutex_);
-        work_cv_.wait(lock, [&] { return stopped_ || !todo_.empty(); });
+        work_cv_.wait(lock, [&] { return stopped_ || !pending_.empty(); });
         if (stopped_) return;
-        job = todo_.front();
-        todo_.pop_front();
+        job = pending_.front();
+        pending_.pop_front();
       }
       const size_t bytes = job->raw.size();
       shuffled.resize(bytes);
@@ -275,7 +275,7 @@ class ChunkPipeline {
   std::condition_variable work_cv_;   // chunks to compress, or stop
   std::condition_variable write_cv_;  // the oldest chunk is compressed, or stop
   std::condition_variable space_cv_;  // a chunk was written
-  std::deque<ChunkJob*> todo_;
+  std::deque<ChunkJob*> pending_;
   std::deque<std::unique_ptr<ChunkJob>> order_;  // submission order
   size_t queued_ = 0;
   bool stopped_ = false;
