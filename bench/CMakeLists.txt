@@ -27,3 +27,27 @@ target_link_libraries(tessera_export_bench PRIVATE tessera_jobs benchmark::bench
 target_include_directories(tessera_export_bench PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_definitions(tessera_export_bench PRIVATE TESSERA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 tessera_target_warnings(tessera_export_bench)
+
+# Real-time classifier (DESIGN.md, Runtime): clouds per second of a 100- and a 500-stump model on
+# one thread, preprocessing included; TESSERA_BENCH_MODEL=model.json adds a trained model. Run:
+# build/release/bench/tessera_classify_bench
+add_executable(tessera_classify_bench classify_bench.cc)
+target_link_libraries(tessera_classify_bench PRIVATE tessera_core tessera_io benchmark::benchmark)
+target_include_directories(tessera_classify_bench PRIVATE ${CMAKE_SOURCE_DIR})
+target_compile_definitions(tessera_classify_bench PRIVATE TESSERA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+tessera_target_warnings(tessera_classify_bench)
+
+# The full feature row of one cloud (feature cache build cost per sample; target well under
+# 50 ms for ~13,500 points). Run: build/release/bench/tessera_features_bench
+add_executable(tessera_features_bench features_bench.cc)
+target_link_libraries(tessera_features_bench PRIVATE tessera_core tessera_io benchmark::benchmark)
+target_include_directories(tessera_features_bench PRIVATE ${CMAKE_SOURCE_DIR})
+target_compile_definitions(tessera_features_bench PRIVATE TESSERA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+tessera_target_warnings(tessera_features_bench)
+
+# Learner speed and memory: TrainBoost with 1 and 2 threads against cv::ml::Boost on one matrix
+# (docs/learner.md). Run: build/release/bench/tessera_boost_bench
+add_executable(tessera_boost_bench boost_bench.cc)
+target_link_libraries(tessera_boost_bench PRIVATE tessera_core benchmark::benchmark)
+target_include_directories(tessera_boost_bench PRIVATE ${CMAKE_SOURCE_DIR})
+tessera_target_warnings(tessera_boost_bench)

@@ -11,6 +11,7 @@ add_subdirectory(fixtures)
 add_subdirectory(writers)
 add_subdirectory(synth)
 add_subdirectory(dataset)
+add_subdirectory(features)
 add_library(Tessera::io ALIAS tessera_io)
 target_include_directories(tessera_io PUBLIC ${CMAKE_SOURCE_DIR} ${TESSERA_GENERATED_DIR})
 target_link_libraries(tessera_io PUBLIC tessera_core PUBLIC opencv_imgcodecs PRIVATE SQLite::SQLite3 PNG::PNG

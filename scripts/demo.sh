@@ -3,8 +3,9 @@
 # bundled sample data: generates the synthetic `demo` set (sample_data/demo.json: about 40 persons
 # in all four SRL sequences and home scenes), imports its recordings and the simulated annotators'
 # votes into a project, prints the project summary, the labels with their agreement figures and
-# the conflict queue, exports the person crops as an HDF5 dataset, summarises it and renders frames
-# to look at.
+# the conflict queue, exports the person crops as an HDF5 dataset, summarises it, renders frames
+# to look at, and runs the paper's evaluation (all five attributes and the random-label control,
+# ours with Y'CbCr features and the HOG baseline, 2 rounds) with its report.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -13,7 +14,7 @@ tessera=build/release/app/cli/tessera
 out=${TESSERA_DEMO_DIR:-build/demo}
 # Only what an earlier demo wrote is removed, never a folder the user named by mistake.
 rm -rf "$out/synth" "$out/synth.partial" "$out/demo.db" "$out/demo.db-wal" "$out/demo.db-shm" \
-  "$out"/frame_*.png "$out/demo.h5"
+  "$out"/frame_*.png "$out/demo.h5" "$out/demo.json" "$out/report"
 mkdir -p "$out"
 
 "$tessera" --version
@@ -33,5 +34,12 @@ for view in rgb depth cloud; do
   "$tessera" render-frame --project "$out/demo.db" --recording "$home" --frame 20 --view "$view" \
     --out "$out/frame_$view.png"
 done
+# The feature cache is keyed by the dataset's content, so a rerun on the same data reuses it.
+"$tessera" evaluate --project "$out/demo.db" --dataset "$out/demo.h5" --cache "$out/cache" \
+  --grid demo --rounds 2 --name demo
+"$tessera" report --project "$out/demo.db" demo --out "$out/report"
+"$tessera" train --dataset "$out/demo.h5" --attribute long_sleeves --cache "$out/cache" \
+  --out "$out/demo.json" -q
+"$tessera" classify --model "$out/demo.json" "$out/demo.h5" --repeat 3 | tail -2
 echo "demo: generated data in $out/synth, project $out/demo.db, dataset $out/demo.h5," \
-  "frames $out/frame_*.png"
+  "frames $out/frame_*.png, model $out/demo.json, report $out/report/report.html"

@@ -13,6 +13,9 @@ add_executable(tessera
   command_export.cc
   command_features.cc
   command_tessellations.cc
+  command_train.cc
+  command_evaluate.cc
+  command_report.cc
   command_help.cc
 )
 add_dependencies(tessera tessera_git_commit)

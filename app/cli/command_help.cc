@@ -54,6 +54,18 @@ const std::vector<CommandHelp>& CommandTable() {
        "tessera features person.pcd --voxel -0.3,-0.3,1.0,0.3,0.3,1.3 --json"},
       {"tessellations", "the tessellations of the parent volume (Algorithm 1) and their voxels",
        "tessera tessellations --box 0.6,0.6,1.8 --theta 0.1 --json"},
+      {"train", "train an attribute classifier (tessellation boosting) on a dataset file",
+       "tessera train --dataset demo.h5 --attribute long_hair --out long_hair.json"},
+      {"classify", "classify person clouds with one or more model files",
+       "tessera classify --model long_hair.json person.pcd --repeat 100"},
+      {"evaluate", "the paper's evaluation protocol on a dataset file, stored as an experiment",
+       "tessera evaluate --dataset demo.h5 --grid demo --rounds 2"},
+      {"experiments", "list the experiments stored in the project",
+       "tessera experiments --project lab.db --json"},
+      {"report", "an experiment as Figs. 3-6: report.html, report.json, charts, failure crops",
+       "tessera report evaluate-20240501-120000 --out paper-report --failures 12"},
+      {"failures", "an experiment's most confident wrong test predictions",
+       "tessera failures 3 --attribute long_hair --cell ours/ycbcr/seq1-4 --limit 20"},
       {"help", "list every command with an example", "tessera help"},
   };
   return table;

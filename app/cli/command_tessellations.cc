@@ -28,8 +28,10 @@ bool ParseMetres(const std::string& text, double& value) {
   return errno == 0 && end == text.c_str() + text.size();
 }
 
-TessellationOptions ParseOptions(const std::optional<std::string>& box_option,
-                                 const std::optional<std::string>& theta_option) {
+}  // namespace
+
+TessellationOptions ParseTessellationOptions(const std::optional<std::string>& box_option,
+                                             const std::optional<std::string>& theta_option) {
   TessellationOptions options;
   if (box_option) {
     const std::string& box = *box_option;
@@ -71,6 +73,8 @@ TessellationOptions ParseOptions(const std::optional<std::string>& box_option,
   }
   return options;
 }
+
+namespace {
 
 json TessellationsJson(const TessellationSet& set, bool with_voxels) {
   const TessellationOptions& o = set.options;
@@ -139,7 +143,8 @@ void RegisterTessellations(CLI::App& app, Context& context) {
                 "also list each voxel's box x0,y0,z0,x1,y1,z1 (crop frame, metres)");
   cmd->add_flag("--json", context.json, "print the tessellations as JSON");
   cmd->callback([&context, args] {
-    const TessellationSet set = GenerateTessellations(ParseOptions(args->box, args->theta));
+    const TessellationSet set =
+        GenerateTessellations(ParseTessellationOptions(args->box, args->theta));
     if (context.json) {
       PrintJson(TessellationsJson(set, args->list_voxels));
     } else {

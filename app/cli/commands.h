@@ -1,8 +1,11 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
 
 #include "app/cli/cli_context.h"
+#include "core/tessellation/tessellation.h"
 
 namespace tessera::cli {
 
@@ -24,6 +27,13 @@ void RegisterExport(CLI::App& app, Context& context);    // export
 void RegisterDataset(CLI::App& app, Context& context);   // dataset info
 void RegisterFeatures(CLI::App& app, Context& context);  // features
 void RegisterTessellations(CLI::App& app, Context& context);  // tessellations
+void RegisterTrain(CLI::App& app, Context& context);          // train, classify
+void RegisterEvaluate(CLI::App& app, Context& context);       // evaluate
+void RegisterReport(CLI::App& app, Context& context);         // report, failures, experiments
 void RegisterHelp(CLI::App& app, Context& context);
+
+// --box W,D,H and --theta T as given (either may be absent); InputError naming the option.
+TessellationOptions ParseTessellationOptions(const std::optional<std::string>& box,
+                                             const std::optional<std::string>& theta);
 
 }  // namespace tessera::cli

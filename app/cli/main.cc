@@ -67,6 +67,9 @@ int main(int argc, char** argv) {
   cli::RegisterDataset(app, context);
   cli::RegisterFeatures(app, context);
   cli::RegisterTessellations(app, context);
+  cli::RegisterTrain(app, context);
+  cli::RegisterEvaluate(app, context);
+  cli::RegisterReport(app, context);
   cli::RegisterHelp(app, context);
   try {
     app.parse(argc, argv);

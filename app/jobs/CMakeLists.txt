@@ -2,14 +2,25 @@
 # stop token.
 add_library(tessera_jobs
   check_frames.cc
+  classify_job.cc
   dataset_info_job.cc
   export_job.cc
+  evaluate_hog.cc
+  evaluate_job.cc
   export_samples.cc
   labels_job.cc
   votes_job.cc
   import_job.cc
   render_frame_job.cc
+  report_charts.cc
+  report_experiment.cc
+  report_failures.cc
+  report_html.cc
+  report_job.cc
+  report_tables.cc
   synth_job.cc
+  train_job.cc
+  training.cc
 )
 target_include_directories(tessera_jobs PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(tessera_jobs PUBLIC tessera_io tessera_core)

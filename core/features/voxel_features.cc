@@ -5,11 +5,15 @@
 #include <cmath>
 #include <limits>
 
+#include "core/features/voxel_features_detail.h"
+
 namespace tessera {
 namespace {
 
 constexpr double kMissing = std::numeric_limits<double>::quiet_NaN();
-using Triple = std::array<double, 3>;
+using detail::Colour;
+using detail::VoxelPoints;
+using detail::VoxelScratch;
 
 // A ratio of non-negative quantities whose denominator is 0 (all points at one place) has no
 // value; a learner must see that as missing, not as 0 or infinity.
@@ -26,23 +30,22 @@ double Median(std::vector<double>& values) {
   return 0.5 * (*std::max_element(values.begin(), mid) + *mid);
 }
 
+Eigen::Vector3d CentreOf(const VoxelBounds& voxel) {
+  return {0.5 * (voxel.x0 + voxel.x1), 0.5 * (voxel.y0 + voxel.y1), 0.5 * (voxel.z0 + voxel.z1)};
+}
+
 // "Centred on the voxel": coordinates are taken relative to the voxel centre, in double, before
 // any sum. Every feature is translation invariant, so this changes no value; it keeps sums of
 // squares and fourth powers small, so nothing cancels when a voxel lies far from the origin.
-std::vector<Eigen::Vector3d> CentredPoints(const PointCloud& cloud,
-                                           std::span<const uint32_t> indices,
-                                           const VoxelBounds& voxel) {
-  const Eigen::Vector3d centre(0.5 * (voxel.x0 + voxel.x1), 0.5 * (voxel.y0 + voxel.y1),
-                               0.5 * (voxel.z0 + voxel.z1));
-  std::vector<Eigen::Vector3d> points;
-  points.reserve(indices.size());
+void CentrePoints(const PointCloud& cloud, std::span<const uint32_t> indices,
+                  const Eigen::Vector3d& centre, std::vector<Eigen::Vector3d>& points) {
+  points.clear();
   for (const uint32_t i : indices) {
     const float* p = &cloud.xyz[3 * size_t{i}];
     points.emplace_back(Eigen::Vector3d(static_cast<double>(p[0]), static_cast<double>(p[1]),
                                         static_cast<double>(p[2])) -
                         centre);
   }
-  return points;
 }
 
 // f3-f9 from the centroid, the scatter matrix and its eigenvalues.
@@ -77,13 +80,29 @@ void ShapeFeatures(const std::vector<Eigen::Vector3d>& points, FeatureVector& f)
   f[8] = l3 / n;
 }
 
+// The median of the centred coordinates from the voxel's coordinates in ascending order: centring
+// keeps the order, so these are the values Median selects.
+double SortedMedian(std::span<const float> sorted, double centre) {
+  const size_t mid = sorted.size() / 2;
+  const double upper = static_cast<double>(sorted[mid]) - centre;
+  if (sorted.size() % 2 == 1) return upper;
+  return 0.5 * ((static_cast<double>(sorted[mid - 1]) - centre) + upper);
+}
+
 // f8: mean Euclidean distance to the vector of component-wise medians.
-double MeanDeviationFromMedian(const std::vector<Eigen::Vector3d>& points) {
+double MeanDeviationFromMedian(const VoxelPoints& in, const Eigen::Vector3d& centre,
+                               VoxelScratch& s) {
+  const std::vector<Eigen::Vector3d>& points = s.points;
   Eigen::Vector3d median;
-  std::vector<double> values(points.size());
   for (int axis = 0; axis < 3; ++axis) {
-    for (size_t i = 0; i < points.size(); ++i) values[i] = points[i](axis);
-    median(axis) = Median(values);
+    const std::span<const float> sorted = in.sorted[static_cast<size_t>(axis)];
+    if (sorted.size() == points.size()) {
+      median(axis) = SortedMedian(sorted, centre(axis));
+      continue;
+    }
+    s.values.resize(points.size());
+    for (size_t i = 0; i < points.size(); ++i) s.values[i] = points[i](axis);
+    median(axis) = Median(s.values);
   }
   double sum = 0;
   for (const auto& p : points) sum += (p - median).norm();
@@ -100,36 +119,37 @@ void ExtentFeatures(const std::vector<Eigen::Vector3d>& points, FeatureVector& f
   for (int axis = 0; axis < 3; ++axis) f[static_cast<size_t>(9 + axis)] = hi(axis) - lo(axis);
 }
 
-// Component-wise arithmetic means into f[first..first+2], standard deviations (n - 1, two
-// passes) into f[first+3..first+5].
-void ColourStats(const std::vector<Triple>& values, size_t first, FeatureVector& f) {
-  const double n = static_cast<double>(values.size());
-  for (size_t c = 0; c < 3; ++c) {
-    double sum = 0;
-    for (const Triple& v : values) sum += v[c];
-    const double mean = sum / n;
-    double sum_sq = 0;
-    for (const Triple& v : values) sum_sq += (v[c] - mean) * (v[c] - mean);
-    f[first + c] = mean;
-    f[first + 3 + c] = std::sqrt(sum_sq / (n - 1));
+// Component-wise arithmetic means of the nine colour values into f13, f14, f15, f19, ...,
+// standard deviations (n - 1, two passes) into f16, f17, f18, f22, .... Each channel's sums run
+// over the points in order, as one channel at a time would.
+template <typename ColourOf>
+void ColourStats(size_t count, ColourOf colour_of, FeatureVector& f) {
+  using Channels = Eigen::Array<double, 9, 1>;  // lanes add independently: order is kept
+  const auto channels = [&](size_t k) { return Eigen::Map<const Channels>(colour_of(k).data()); };
+  const double n = static_cast<double>(count);
+  Channels sum = Channels::Zero(), sum_sq = Channels::Zero();
+  for (size_t k = 0; k < count; ++k) sum += channels(k);
+  const Channels mean = sum / n;
+  for (size_t k = 0; k < count; ++k) sum_sq += (channels(k) - mean) * (channels(k) - mean);
+  for (int c = 0; c < 9; ++c) {
+    const auto first = static_cast<size_t>(12 + 6 * (c / 3) + c % 3);  // f13, f19, f25 ...
+    f[first] = mean(c);
+    f[first + 3] = std::sqrt(sum_sq(c) / (n - 1));
   }
 }
 
-void ColourFeatures(const PointCloud& cloud, std::span<const uint32_t> indices, FeatureVector& f) {
-  std::vector<Triple> rgb, hsv, ycc;
-  rgb.reserve(indices.size());
-  hsv.reserve(indices.size());
-  ycc.reserve(indices.size());
-  for (const uint32_t i : indices) {
-    const uint8_t* c = &cloud.rgb[3 * size_t{i}];
-    const double r = c[0], g = c[1], b = c[2];
-    rgb.push_back({r, g, b});
-    hsv.push_back(RgbToHsv(r, g, b));
-    ycc.push_back(RgbToYCbCr(r, g, b));
+void ColourFeatures(const PointCloud& cloud, const VoxelPoints& in, VoxelScratch& s,
+                    FeatureVector& f) {
+  if (in.colours != nullptr) {
+    ColourStats(
+        in.indices.size(), [&](size_t k) -> const Colour& { return in.colours[in.indices[k]]; }, f);
+    return;
   }
-  ColourStats(rgb, 12, f);
-  ColourStats(hsv, 18, f);
-  ColourStats(ycc, 24, f);
+  s.colours.clear();
+  for (const uint32_t i : in.indices)
+    s.colours.push_back(detail::ConvertColour(&cloud.rgb[3 * size_t{i}]));
+  ColourStats(
+      s.colours.size(), [&](size_t k) -> const Colour& { return s.colours[k]; }, f);
 }
 
 }  // namespace
@@ -216,18 +236,43 @@ std::vector<uint32_t> PointsInVoxel(const PointCloud& cloud, const VoxelBounds& 
   return indices;
 }
 
+namespace detail {
+
+Colour ConvertColour(const uint8_t* rgb) {
+  const double r = rgb[0], g = rgb[1], b = rgb[2];
+  const std::array<double, 3> hsv = RgbToHsv(r, g, b);
+  const std::array<double, 3> ycc = RgbToYCbCr(r, g, b);
+  return {r, g, b, hsv[0], hsv[1], hsv[2], ycc[0], ycc[1], ycc[2]};
+}
+
+void ConvertColours(const PointCloud& cloud, std::vector<Colour>& colours) {
+  colours.clear();
+  if (!cloud.HasColour()) return;
+  for (size_t i = 0; i < cloud.size(); ++i) colours.push_back(ConvertColour(&cloud.rgb[3 * i]));
+}
+
+void FeaturesOfPoints(const PointCloud& cloud, const VoxelPoints& in, int64_t cloud_points,
+                      const VoxelBounds& voxel, VoxelScratch& scratch, FeatureVector& f) {
+  f.fill(kMissing);
+  if (in.indices.size() < size_t{kMinVoxelPoints}) return;
+  const Eigen::Vector3d centre = CentreOf(voxel);
+  CentrePoints(cloud, in.indices, centre, scratch.points);
+  f[0] = static_cast<double>(in.indices.size());
+  f[1] = Ratio(f[0], static_cast<double>(cloud_points));
+  ShapeFeatures(scratch.points, f);
+  f[7] = MeanDeviationFromMedian(in, centre, scratch);
+  ExtentFeatures(scratch.points, f);
+  if (cloud.HasColour()) ColourFeatures(cloud, in, scratch, f);
+}
+
+}  // namespace detail
+
 FeatureVector ComputeFeaturesOfPoints(const PointCloud& cloud, std::span<const uint32_t> indices,
                                       int64_t cloud_points, const VoxelBounds& voxel) {
+  // The real-time classifier calls this per model voxel: buffers are kept per thread.
+  thread_local VoxelScratch scratch;
   FeatureVector f;
-  f.fill(kMissing);
-  if (indices.size() < size_t{kMinVoxelPoints}) return f;
-  const std::vector<Eigen::Vector3d> points = CentredPoints(cloud, indices, voxel);
-  f[0] = static_cast<double>(indices.size());
-  f[1] = Ratio(f[0], static_cast<double>(cloud_points));
-  ShapeFeatures(points, f);
-  f[7] = MeanDeviationFromMedian(points);
-  ExtentFeatures(points, f);
-  if (cloud.HasColour()) ColourFeatures(cloud, indices, f);
+  detail::FeaturesOfPoints(cloud, {.indices = indices}, cloud_points, voxel, scratch, f);
   return f;
 }
 

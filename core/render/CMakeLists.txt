@@ -1,4 +1,5 @@
 target_sources(tessera_core PRIVATE
   fixture_scene.cc
   frame_views.cc
+  chart.cc
 )

@@ -3,6 +3,7 @@ set(TESSERA_MIGRATIONS
   ${CMAKE_SOURCE_DIR}/schemas/migrations/0001_initial.sql
   ${CMAKE_SOURCE_DIR}/schemas/migrations/0002_indexes_vote_history.sql
   ${CMAKE_SOURCE_DIR}/schemas/migrations/0003_mask_value.sql
+  ${CMAKE_SOURCE_DIR}/schemas/migrations/0004_experiment_cells.sql
 )
 tessera_embed_text(TARGET tessera_migrations_sql OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/migrations_sql.cc
                    NAMESPACE tessera::migrations FILES ${TESSERA_MIGRATIONS})
@@ -10,6 +11,7 @@ add_dependencies(tessera_io tessera_migrations_sql)
 
 target_sources(tessera_io PRIVATE
   db_util.cc
+  experiments.cc
   frames.cc
   labels.cc
   persons.cc

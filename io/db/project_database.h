@@ -106,6 +106,32 @@ struct Decision {
   std::string decided_at;  // adjudications only, ISO 8601 UTC
 };
 
+// An evaluation (or any run whose results the report and failure browser read): table
+// experiments. Options and results are JSON object texts.
+struct ExperimentRow {
+  int64_t id = 0;
+  std::string name;  // unique in the project
+  std::string kind;  // "evaluate"
+  std::string options_json = "{}";
+  std::string dataset_file;
+  std::string results_json = "{}";
+  std::string created_at;  // ISO 8601 UTC
+};
+
+// One prediction of an experiment (table predictions): a test sample of one round of one cell.
+struct PredictionRow {
+  std::string cell;    // e.g. "ours/ycbcr/seq1"
+  int run = 0;         // the round
+  int64_t sample = 0;  // row of /samples in the experiment's dataset file
+  std::string attribute;
+  std::string person_code;  // empty when the person is no longer in the project
+  std::optional<int64_t> detection_id;
+  bool train = false;  // split
+  int label = 0;
+  int predicted = 0;
+  double score = 0.0;  // the classifier's signed confidence
+};
+
 struct TrackRow {
   int64_t id = 0;
   int64_t recording_id = 0;
@@ -254,6 +280,20 @@ class ProjectDatabase {
   std::vector<Decision> ReferenceLabels() const;  // Decision::source = the dataset's source name
   std::vector<Decision> GroundTruthAttributes() const;
 
+  // --- experiments (io/db/experiments.cc) ---
+  // Stores an experiment with all its predictions in one transaction; InputError when the name
+  // is taken or a prediction names an unknown attribute. Returns its id.
+  int64_t AddExperiment(const ExperimentRow& experiment,
+                        const std::vector<PredictionRow>& predictions);
+  std::vector<ExperimentRow> Experiments() const;  // oldest first
+  // By name, or by id when `name_or_id` is a number; InputError when there is none.
+  ExperimentRow FindExperiment(const std::string& name_or_id) const;
+  // The experiment's predictions of `attribute` (all when empty), ordered by attribute, cell,
+  // run and sample.
+  std::vector<PredictionRow> Predictions(int64_t experiment_id,
+                                         const std::string& attribute = "") const;
+  // Removes an experiment and its predictions; false when there was none.
+  bool RemoveExperiment(int64_t experiment_id);
   ProjectSummary Summary() const;
 
   // The raw connection, for the database's own tests and migrations only. For a kRead handle of

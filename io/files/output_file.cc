@@ -64,8 +64,13 @@ cv::Mat EncodeDepth(const cv::Mat& metres, double units_per_metre) {
 }
 
 void WriteImage(const fs::path& path, const cv::Mat& image) {
-  cv::Mat out = image;
-  if (image.type() == CV_8UC3) cv::cvtColor(image, out, cv::COLOR_RGB2BGR);
+  // A new buffer: converting into a header that shares the caller's pixels would swap them too.
+  cv::Mat out;
+  if (image.type() == CV_8UC3) {
+    cv::cvtColor(image, out, cv::COLOR_RGB2BGR);
+  } else {
+    out = image;
+  }
   bool ok = false;
   try {
     ok = cv::imwrite(path.string(), out);

@@ -24,3 +24,20 @@ tessera_target_warnings(tessera_export_test)
 add_dependencies(tessera_export_test tessera)
 gtest_discover_tests(tessera_export_test DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS app FIXTURES_REQUIRED tiny_project)
+
+# train, classify and evaluate on the fixture's tiny.h5.
+add_executable(tessera_train_test cli_train_test.cc cli_runner.cc)
+target_link_libraries(tessera_train_test PRIVATE tessera_test_support nlohmann_json::nlohmann_json
+                      GTest::gtest GTest::gtest_main)
+target_compile_definitions(tessera_train_test PRIVATE
+  TESSERA_TINY_PROJECT_DIR="${TESSERA_TINY_PROJECT_DIR}")
+tessera_target_warnings(tessera_train_test)
+add_dependencies(tessera_train_test tessera)
+gtest_discover_tests(tessera_train_test DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS app FIXTURES_REQUIRED tiny_project)
+
+# The report job on a hand-built experiment and a small dataset file it writes itself.
+tessera_add_test(tessera_report_test
+  SOURCES report_job_test.cc
+  LIBS tessera_jobs nlohmann_json::nlohmann_json opencv_imgcodecs
+  LABELS app)

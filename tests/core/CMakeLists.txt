@@ -32,5 +32,18 @@ tessera_add_test(core_tessellation_test
   LABELS core)
 tessera_add_test(core_features_test
   SOURCES features/voxel_features_test.cc features/preprocess_test.cc
+    features/feature_matrix_test.cc
+  LIBS tessera_core
+  LABELS core)
+tessera_add_test(core_boost_test
+  SOURCES boost/boost_test.cc
+  LIBS tessera_core
+  LABELS core)
+tessera_add_test(core_classifier_test
+  SOURCES classifier/attribute_model_test.cc classifier/classifier_test.cc
+  LIBS tessera_core
+  LABELS core)
+tessera_add_test(core_evaluation_test
+  SOURCES evaluation/protocol_test.cc evaluation/hog_baseline_test.cc
   LIBS tessera_core
   LABELS core)

@@ -9,5 +9,6 @@ tessera_add_test(tessera_db_tests
           vote_import_test.cc
           vote_csv_test.cc
           labels_test.cc
+          experiments_test.cc
   LIBS tessera_io SQLite::SQLite3
   LABELS io)

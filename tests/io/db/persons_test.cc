@@ -154,8 +154,9 @@ TEST_F(Persons, MergeMovesEverythingAndCollapsesIdenticalRows) {
   db.SetVote("p2", "jacket", "bob", VoteValue::kNo);   // moves
   sqlite::Exec(db.handle(), R"sql(
     INSERT INTO experiments (name, created_at) VALUES ('e', '2024-01-01T00:00:00Z');
-    INSERT INTO predictions (experiment_id, sample, attribute_id, person_id, label, predicted)
-      SELECT 1, 0, 1, id, 1, 1 FROM persons WHERE code = 'p2';
+    INSERT INTO predictions (experiment_id, cell, sample, attribute_id, person_id, label,
+                             predicted)
+      SELECT 1, 'ours/ycbcr/seq1', 0, 1, id, 1, 1 FROM persons WHERE code = 'p2';
     INSERT INTO adjudications (person_id, attribute_id, value, note, decided_at)
       SELECT id, 2, 1, 'long', '2024-01-01T00:00:00Z' FROM persons WHERE code = 'p2';)sql");
   const size_t history_before = db.VoteHistory("p1").size();

@@ -1,0 +1,208 @@
+// train (one attribute classifier from a dataset file) and classify (person clouds with models).
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "app/cli/commands.h"
+#include "app/jobs/classify_job.h"
+#include "app/jobs/train_job.h"
+#include "core/util/error.h"
+
+namespace tessera::cli {
+namespace {
+
+BoostKind ParseBoostKind(const std::string& name) {
+  if (name == "real") return BoostKind::kReal;
+  if (name == "discrete") return BoostKind::kDiscrete;
+  throw InputError("--boost", "'" + name + "' is not real or discrete");
+}
+
+std::set<size_t> ModelVoxels(const AttributeModel& model) {
+  std::set<size_t> voxels;
+  for (const ModelStump& s : model.stumps) voxels.insert(static_cast<size_t>(s.voxel));
+  return voxels;
+}
+
+nlohmann::json TrainJson(const TrainJobOptions& o, const TrainJobResult& r) {
+  return {{"out", o.out.string()},
+          {"attribute", o.attribute},
+          {"feature_set", o.feature_set},
+          {"backend", o.learner.backend},
+          {"boost", BoostKindName(o.learner.boost.kind)},
+          {"samples", r.samples},
+          {"positives", r.positives},
+          {"negatives", r.negatives},
+          {"left_out",
+           {{"too_few_votes", r.too_few_votes},
+            {"ties", r.ties},
+            {"outside_sequences", r.outside_sequences}}},
+          {"voxels", r.voxels_total},
+          {"voxels_kept", r.voxels_kept},
+          {"columns", r.columns},
+          {"stumps", r.model.stumps.size()},
+          {"model_voxels", r.model.voxels.size()},
+          {"feature_seconds", r.feature_seconds},
+          {"training_seconds", r.training_seconds},
+          {"cache_built", r.cache_built},
+          {"cache_file", r.cache_file.string()}};
+}
+
+void PrintTrain(const TrainJobOptions& o, const TrainJobResult& r) {
+  std::printf("trained %s on %lld samples (%lld yes, %lld no) with the %s features, %s backend\n",
+              o.attribute.c_str(), static_cast<long long>(r.samples),
+              static_cast<long long>(r.positives), static_cast<long long>(r.negatives),
+              o.feature_set.c_str(), o.learner.backend.c_str());
+  if (r.too_few_votes + r.ties + r.outside_sequences > 0) {
+    std::printf("left out %lld samples with too few votes, %lld ties, %lld outside --sequence\n",
+                static_cast<long long>(r.too_few_votes), static_cast<long long>(r.ties),
+                static_cast<long long>(r.outside_sequences));
+  }
+  std::printf("voxel filter kept %zu of %zu voxels: %zu columns\n", r.voxels_kept, r.voxels_total,
+              r.columns);
+  std::printf("features %.1f s (%s %s), learner %.1f s\n", r.feature_seconds,
+              r.cache_built ? "computed into" : "cached in", r.cache_file.c_str(),
+              r.training_seconds);
+  std::printf("wrote %s: %zu stumps on %zu voxels\n", o.out.c_str(), r.model.stumps.size(),
+              ModelVoxels(r.model).size());
+}
+
+void RegisterTrainCommand(CLI::App& app, Context& context) {
+  auto* cmd = app.add_subcommand("train", "train an attribute classifier on a dataset file");
+  struct Args {
+    TrainJobOptions options;
+    std::string boost = "real";
+    std::optional<std::string> box, theta;
+  };
+  auto args = std::make_shared<Args>();
+  TrainJobOptions& o = args->options;
+  cmd->add_option("--dataset", o.dataset, "the .h5 dataset file (tessera export)")->required();
+  cmd->add_option("--attribute", o.attribute, "the attribute to learn")->required();
+  cmd->add_option("--out", o.out, "the model file to write (.json)")->required();
+  cmd->add_option("--features", o.feature_set,
+                  "feature set of Fig. 3: baseline, extents, scaling, rgb, hsv, ycbcr (default), "
+                  "all");
+  cmd->add_option("--weak", o.learner.boost.weak_count, "weak classifiers n_weak (default 100)");
+  cmd->add_option("--backend", o.learner.backend, "own (default) or opencv (cv::ml::Boost)")
+      ->check(CLI::IsMember({"own", "opencv"}));
+  cmd->add_option("--boost", args->boost, "real (default) or discrete AdaBoost");
+  cmd->add_option("--sequence", o.sequences, "train on these SRL sequences only (1-4)")
+      ->delimiter(',')
+      ->allow_extra_args(false);
+  cmd->add_option("--frame-step", o.frame_step,
+                  "keep every N-th frame of sequences 2-4 (default 5, as the paper)");
+  cmd->add_flag("!--no-balance", o.balance, "train on all labelled samples, unbalanced");
+  cmd->add_option("--seed", o.seed, "seed of the balancing (default 1)");
+  cmd->add_option("--box", args->box, "parent volume W,D,H in metres (default 0.6,0.6,1.8)");
+  cmd->add_option("--theta", args->theta, "protrusion tolerance in metres (default 0.1)");
+  cmd->add_option("--cache", o.data.cache_dir,
+                  "feature cache folder (default $XDG_CACHE_HOME/tessera/features)");
+  cmd->add_option("--threads", o.data.threads, "threads (default: one per core)");
+  cmd->add_flag("--force", o.force, "replace an existing model file");
+  cmd->add_flag("--json", context.json, "machine-readable output on stdout");
+  cmd->add_flag("-q,--quiet", context.quiet, "print nothing but errors and results");
+  cmd->callback([&context, args] {
+    TrainJobOptions options = args->options;
+    options.learner.boost.kind = ParseBoostKind(args->boost);
+    options.learner.boost.threads = options.data.threads;
+    options.data.box = ParseTessellationOptions(args->box, args->theta);
+    const TrainJobResult result = [&] {
+      TerminalProgress progress(context);
+      return RunTrain(options, progress, context.stop.get_token());
+    }();
+    if (context.json) {
+      PrintJson(TrainJson(options, result));
+    } else if (!context.quiet) {
+      PrintTrain(options, result);
+    }
+  });
+}
+
+nlohmann::json ClassifyJson(const ClassifyOptions& o, const ClassifyResult& r) {
+  nlohmann::json clouds = nlohmann::json::array();
+  for (const ClassifiedCloud& c : r.clouds) {
+    nlohmann::json results = nlohmann::json::array();
+    for (size_t m = 0; m < c.results.size(); ++m) {
+      nlohmann::json one = {{"attribute", r.attributes[m]},
+                            {"score", c.results[m].score},
+                            {"label", c.results[m].label}};
+      if (c.truth[m] >= -2) one["dataset_label"] = c.truth[m];
+      results.push_back(one);
+    }
+    nlohmann::json cloud = {{"source", c.source}, {"results", results}};
+    if (!c.person.empty()) cloud["person"] = c.person;
+    clouds.push_back(cloud);
+  }
+  return {{"models", r.attributes},
+          {"clouds", clouds},
+          {"repeat", o.repeat},
+          {"threads", o.threads},
+          {"seconds", r.seconds},
+          {"classifications", r.classifications},
+          {"clouds_per_second", r.clouds_per_second}};
+}
+
+void PrintClassify(const ClassifyOptions& o, const ClassifyResult& r) {
+  std::vector<std::array<int64_t, 2>> right(r.attributes.size(), {0, 0});
+  for (const ClassifiedCloud& c : r.clouds) {
+    std::printf("%s", c.source.c_str());
+    for (size_t m = 0; m < c.results.size(); ++m) {
+      std::printf("  %s %+.4f %s", r.attributes[m].c_str(), c.results[m].score,
+                  c.results[m].label == 1 ? "yes" : "no");
+      if (c.truth[m] == 0 || c.truth[m] == 1) {
+        ++right[m][c.truth[m] == c.results[m].label ? 0 : 1];
+        std::printf(" (label %s)", c.truth[m] == 1 ? "yes" : "no");
+      }
+    }
+    std::printf("\n");
+  }
+  for (size_t m = 0; m < right.size(); ++m) {
+    const int64_t n = right[m][0] + right[m][1];
+    if (n == 0) continue;
+    std::printf("%s: %lld of %lld labelled samples right (%.1f%%)\n", r.attributes[m].c_str(),
+                static_cast<long long>(right[m][0]), static_cast<long long>(n),
+                100.0 * static_cast<double>(right[m][0]) / static_cast<double>(n));
+  }
+  std::printf("%zu clouds x %zu models x %d repeats in %.3f s: %.0f clouds_per_second (%d %s)\n",
+              r.clouds.size(), r.attributes.size(), o.repeat, r.seconds, r.clouds_per_second,
+              o.threads, o.threads == 1 ? "thread" : "threads");
+}
+
+void RegisterClassifyCommand(CLI::App& app, Context& context) {
+  auto* cmd = app.add_subcommand(
+      "classify", "classify person clouds (PCD files, SRL folders, dataset files) with models");
+  auto options = std::make_shared<ClassifyOptions>();
+  cmd->add_option("--model", options->models, "model files (repeat for several attributes)")
+      ->required()
+      ->allow_extra_args(false);
+  cmd->add_option("INPUT", options->inputs,
+                  "PCD files, folders of them (an SRL layout) or .h5 dataset files")
+      ->required();
+  cmd->add_option("--repeat", options->repeat,
+                  "classify each cloud N times, recomputing everything (for timing)");
+  cmd->add_option("--threads", options->threads, "classification threads (default 1)");
+  cmd->add_flag("--json", context.json, "machine-readable output on stdout");
+  cmd->add_flag("-q,--quiet", context.quiet, "print nothing but errors and results");
+  cmd->callback([&context, options] {
+    const ClassifyResult result = [&] {
+      TerminalProgress progress(context);
+      return RunClassify(*options, progress, context.stop.get_token());
+    }();
+    if (context.json) {
+      PrintJson(ClassifyJson(*options, result));
+    } else if (!context.quiet) {
+      PrintClassify(*options, result);
+    }
+  });
+}
+
+}  // namespace
+
+void RegisterTrain(CLI::App& app, Context& context) {
+  RegisterTrainCommand(app, context);
+  RegisterClassifyCommand(app, context);
+}
+
+}  // namespace tessera::cli

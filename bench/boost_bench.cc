@@ -1,0 +1,150 @@
+// Learner speed and memory (DESIGN.md, Learner): Tessera's own TrainBoost with 1 and 2 threads
+// against cv::ml::Boost, Real AdaBoost, depth-1 trees, weight trim 0.95, 100 weak classifiers,
+// on the same matrix: 4,000 training rows × 4,000 columns plus 2,000 held-out rows (synthetic
+// for now; MakeBenchData is the one place to swap in a real feature matrix).
+// Run: build/release/bench/tessera_boost_bench
+// Counters: test_accuracy on the held-out rows; peak_rss_MB the process's peak RSS during the
+// benchmark (getrusage, after resetting the peak via /proc/self/clear_refs when the kernel allows
+// it, else the peak since start: peak_reset = 0), base_rss_MB the RSS before training (mostly the
+// matrix), and train_extra_MB their difference: what training adds. OpenCV runs once (minutes).
+#include <benchmark/benchmark.h>
+#include <malloc.h>
+#include <sys/resource.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/boost/boost.h"
+
+using namespace tessera;
+
+namespace {
+
+constexpr size_t kTrainRows = 4000;
+constexpr size_t kTestRows = 2000;
+constexpr size_t kColumns = 4000;
+
+struct BenchData {
+  std::vector<float> values;  // row-major, (train + test) × columns
+  std::vector<uint8_t> labels;
+  DenseFeatureRows matrix{nullptr, 0, 0};
+  TrainingSet train;
+};
+
+// 40 informative columns (label shifts of decreasing strength), some of them with heavy ties,
+// 10% of the values missing at random, 5% of the labels flipped.
+void FillSynthetic(BenchData& d) {
+  const size_t rows = kTrainRows + kTestRows;
+  std::mt19937 rng(2024);
+  std::normal_distribution<float> normal(0.0f, 1.0f);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  d.labels.resize(rows);
+  for (uint8_t& y : d.labels) y = static_cast<uint8_t>(rng() & 1u);
+  d.values.resize(rows * kColumns);
+  for (size_t r = 0; r < rows; ++r) {
+    const float sign = d.labels[r] ? 0.5f : -0.5f;
+    for (size_t c = 0; c < kColumns; ++c) {
+      float x = normal(rng);
+      if (c < 40) x += sign * 0.6f / std::sqrt(1.0f + 0.1f * static_cast<float>(c));
+      if (c % 7 == 0) x = std::round(x * 4.0f);
+      d.values[r * kColumns + c] = uniform(rng) < 0.1 ? NAN : x;
+    }
+  }
+  for (uint8_t& y : d.labels) {
+    if (uniform(rng) < 0.05) y = static_cast<uint8_t>(1 - y);
+  }
+}
+
+const BenchData& Data() {
+  static const BenchData* data = [] {
+    auto* d = new BenchData;
+    FillSynthetic(*d);
+    d->matrix = DenseFeatureRows(d->values.data(), kTrainRows + kTestRows, kColumns);
+    d->train.matrix = &d->matrix;
+    for (uint32_t r = 0; r < kTrainRows; ++r) {
+      d->train.rows.push_back(r);
+      d->train.labels.push_back(d->labels[r]);
+    }
+    for (uint32_t c = 0; c < kColumns; ++c) d->train.columns.push_back(c);
+    return d;
+  }();
+  return *data;
+}
+
+double TestAccuracy(const BoostModel& model, const BenchData& d) {
+  size_t correct = 0;
+  for (size_t r = kTrainRows; r < kTrainRows + kTestRows; ++r) {
+    const float* row = d.values.data() + r * kColumns;
+    const double score = BoostScore(model, [&](uint32_t c) { return static_cast<double>(row[c]); });
+    correct += (score > 0) == (d.labels[r] == 1);
+  }
+  return static_cast<double>(correct) / static_cast<double>(kTestRows);
+}
+
+double CurrentRssMb() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);) {
+    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  }
+  return 0.0;
+}
+
+// Resets the kernel's peak-RSS mark to the current RSS (Linux >= 4.0); false when not allowed.
+bool ResetPeakRss() {
+  std::ofstream clear("/proc/self/clear_refs");
+  clear << "5";
+  return static_cast<bool>(clear.flush());
+}
+
+double PeakRssMb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
+
+BoostOptions Options(int threads) {
+  BoostOptions o;
+  o.kind = BoostKind::kReal;
+  o.weak_count = 100;
+  o.weight_trim = 0.95;
+  o.threads = threads;
+  return o;
+}
+
+template <typename Train>
+void Run(benchmark::State& state, Train train) {
+  const BenchData& d = Data();
+  malloc_trim(0);  // heap freed by earlier runs would otherwise count as the base
+  const double base = CurrentRssMb();
+  const bool reset = ResetPeakRss();
+  BoostModel model;
+  for (auto _ : state) {
+    model = train(d.train);
+    benchmark::DoNotOptimize(model.stumps.data());
+  }
+  state.counters["test_accuracy"] = TestAccuracy(model, d);
+  state.counters["peak_rss_MB"] = PeakRssMb();
+  state.counters["base_rss_MB"] = base;
+  state.counters["train_extra_MB"] = PeakRssMb() - base;
+  state.counters["peak_reset"] = reset ? 1 : 0;
+}
+
+void BM_Own(benchmark::State& state) {
+  const BoostOptions o = Options(static_cast<int>(state.range(0)));
+  Run(state, [&](const TrainingSet& t) { return TrainBoost(t, o); });
+}
+
+void BM_OpenCv(benchmark::State& state) {
+  const BoostOptions o = Options(1);
+  Run(state, [&](const TrainingSet& t) { return TrainOpenCvBoost(t, o); });
+}
+
+}  // namespace
+
+BENCHMARK(BM_Own)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_OpenCv)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+BENCHMARK_MAIN();

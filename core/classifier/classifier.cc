@@ -1,0 +1,139 @@
+#include "core/classifier/classifier.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "core/classifier/masked_features.h"
+#include "core/classifier/point_binner.h"
+
+// Classify does what Preprocess + ComputeFeaturesOfPoints + BoostScore do on the training side,
+// without their copies and without the features no stump reads: one pass finds the z scaling
+// factor, one pass crops (in the same float comparisons as CropToBox, on z scaled on the fly)
+// and puts each point in the used voxels that hold it (point_binner.h), then each used voxel
+// computes just its stumps' features on its points (masked_features.h).
+
+namespace tessera {
+namespace {
+
+constexpr double kMissing = std::numeric_limits<double>::quiet_NaN();
+
+struct CompiledStump {
+  uint32_t slot;  // into the feature values: voxel * 30 + feature
+  double threshold;
+  double left, right, missing;  // already times the weight, as Stump::Output gives them
+};
+
+void CheckModel(const AttributeModel& m) {
+  CheckBox(m.box.box_width, m.box.box_depth, m.box.box_height);
+  if (m.preprocessing.scale && !(m.preprocessing.scale_height > 0)) {
+    throw std::invalid_argument("Classifier: the scale height must be positive");
+  }
+  if (m.min_points < kMinVoxelPoints) {
+    throw std::invalid_argument("Classifier: min_points must be at least 4");
+  }
+  for (size_t i = 0; i < m.stumps.size(); ++i) {
+    const ModelStump& s = m.stumps[i];
+    if (s.voxel < 0 || static_cast<size_t>(s.voxel) >= m.voxels.size() || s.feature < 0 ||
+        s.feature >= kFeatureCount) {
+      throw std::invalid_argument("Classifier: stump " + std::to_string(i) +
+                                  " names a voxel or feature the model does not have");
+    }
+  }
+}
+
+}  // namespace
+
+class Classifier::Impl {
+ public:
+  explicit Impl(AttributeModel model) : model_(std::move(model)) {
+    CheckModel(model_);
+    CompileStumps();
+  }
+
+  Classification Classify(const PointCloud& crop) {
+    if (crop.HasColour() && crop.rgb.size() != 3 * crop.size()) {
+      throw std::invalid_argument("Classify: the cloud has " + std::to_string(crop.size()) +
+                                  " points but " + std::to_string(crop.rgb.size() / 3) +
+                                  " colours");
+    }
+    if (crop.size() > std::numeric_limits<uint32_t>::max()) {
+      throw std::invalid_argument("Classify: more than 2^32 points");
+    }
+    const ScaledCloudView view{crop.xyz.data(), crop.HasColour() ? crop.rgb.data() : nullptr,
+                               ScaleFactor(crop, model_.preprocessing)};
+    binner_.Bin(view, static_cast<uint32_t>(crop.size()));
+    ComputeFeatures(view, binner_.kept());
+    Classification result;
+    result.score = Score();
+    result.label = result.score > 0 ? 1 : 0;
+    return result;
+  }
+
+  const AttributeModel& model() const { return model_; }
+
+ private:
+  // Only the voxels a stump uses get a place in the look-up (a hand-written file may list more).
+  void CompileStumps() {
+    std::vector<int> used(model_.voxels.size(), -1);
+    std::vector<VoxelBounds> bounds;
+    for (const ModelStump& s : model_.stumps) {
+      auto& u = used[static_cast<size_t>(s.voxel)];
+      if (u < 0) {
+        u = static_cast<int>(bounds.size());
+        bounds.push_back(model_.voxels[static_cast<size_t>(s.voxel)].bounds);
+        masks_.push_back(0);
+      }
+      masks_[static_cast<size_t>(u)] |= FeatureBit(s.feature);
+      stumps_.push_back({static_cast<uint32_t>(u * kFeatureCount + s.feature), s.threshold,
+                         s.weight * s.left, s.weight * s.right, s.weight * s.missing});
+    }
+    binner_ = PointBinner(model_.box, bounds);
+    bounds_ = std::move(bounds);
+    values_.resize(bounds_.size() * size_t{kFeatureCount});
+  }
+
+  void ComputeFeatures(const ScaledCloudView& view, int64_t inside) {
+    for (size_t v = 0; v < bounds_.size(); ++v) {
+      double* f = &values_[v * size_t{kFeatureCount}];
+      std::fill(f, f + kFeatureCount, kMissing);
+      const std::span<const uint32_t> points = binner_.Points(v);
+      if (points.size() < static_cast<size_t>(model_.min_points)) continue;
+      ComputeMaskedFeatures(view, points, inside, bounds_[v], masks_[v], scratch_, f);
+    }
+  }
+
+  // The training matrix holds float32, so a value is rounded to float before the comparison,
+  // in stump order as BoostScore sums.
+  double Score() const {
+    double score = 0.0;
+    for (const CompiledStump& s : stumps_) {
+      const auto x = static_cast<double>(static_cast<float>(values_[s.slot]));
+      if (x != x) {
+        score += s.missing;
+      } else {
+        score += x <= s.threshold ? s.left : s.right;
+      }
+    }
+    return score;
+  }
+
+  AttributeModel model_;
+  std::vector<CompiledStump> stumps_;
+  std::vector<VoxelBounds> bounds_;  // the used voxels
+  std::vector<FeatureMask> masks_;   // per used voxel, the features its stumps read
+  PointBinner binner_;
+  std::vector<double> values_;  // kFeatureCount per used voxel
+  FeatureScratch scratch_;
+};
+
+Classifier::Classifier(AttributeModel model) : impl_(std::make_unique<Impl>(std::move(model))) {}
+Classifier::~Classifier() = default;
+Classifier::Classifier(Classifier&&) noexcept = default;
+Classifier& Classifier::operator=(Classifier&&) noexcept = default;
+
+Classification Classifier::Classify(const PointCloud& crop) { return impl_->Classify(crop); }
+const AttributeModel& Classifier::model() const { return impl_->model(); }
+
+}  // namespace tessera

@@ -1,0 +1,6 @@
+# The evaluation protocol of the first paper's Sec. V and the HOG baseline.
+target_sources(tessera_core PRIVATE
+  hog_baseline.cc
+  protocol.cc
+)
+target_link_libraries(tessera_core PRIVATE opencv_ml opencv_objdetect)

@@ -1,0 +1,155 @@
+// `tessera train`, `classify` and `evaluate` as a user runs them on the tiny fixture's dataset
+// file, and their answers to bad input (one line, status 2, nothing written).
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "tests/app/cli_runner.h"
+#include "tests/support/test_support.h"
+
+namespace tessera::testing {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const fs::path kTiny = TESSERA_TINY_PROJECT_DIR;
+
+class CliTrain : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!fs::exists(kTiny / "complete")) GTEST_FAIL() << "the tiny_project fixture did not run";
+    dataset_ = kTiny / "tiny.h5";
+    fs::copy_file(kTiny / "project.db", project_);
+  }
+  std::string Common() const {
+    return "--dataset '" + dataset_.string() + "' --cache '" + (dir_ / "cache").string() + "'";
+  }
+  CliRun Train(const std::string& args) { return RunTessera("train " + Common() + " " + args); }
+  static json WithoutDate(json model) {
+    model["provenance"].erase("created_at");
+    return model;
+  }
+  static json ReadJson(const fs::path& path) {
+    std::ifstream in(path);
+    return json::parse(in);
+  }
+
+  TempDir dir_;
+  fs::path dataset_;
+  fs::path project_ = dir_ / "project.db";
+};
+
+TEST_F(CliTrain, TrainsAModelThatClassifiesItsOwnDataset) {
+  const fs::path model = dir_ / "sleeves.json";
+  const CliRun run =
+      Train("--attribute long_sleeves --weak 20 --json --out '" + model.string() + "'");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const json result = json::parse(run.out);
+  EXPECT_GT(result["samples"].get<int>(), 20);
+  EXPECT_EQ(result["positives"], result["negatives"]);  // balanced by undersampling
+  EXPECT_EQ(result["stumps"], 20);
+  EXPECT_TRUE(result["cache_built"].get<bool>());
+  EXPECT_LT(result["voxels_kept"].get<int>(), result["voxels"].get<int>());
+  const json file = ReadJson(model);
+  EXPECT_EQ(file["attribute"], "long_sleeves");
+  EXPECT_EQ(file["feature_set"], "ycbcr");
+  EXPECT_EQ(file["stumps"].size(), 20u);
+  EXPECT_FALSE(file["provenance"]["dataset_hash"].get<std::string>().empty());
+
+  // The classifier on the raw clouds gives the scores training saw in the feature matrix: on
+  // the training side the model is right on most samples.
+  const CliRun classify =
+      RunTessera("classify --json --model '" + model.string() + "' '" + dataset_.string() + "'");
+  ASSERT_EQ(classify.status, 0) << classify.err;
+  const json classified = json::parse(classify.out);
+  int right = 0, labelled = 0;
+  for (const json& cloud : classified["clouds"]) {
+    const json& r = cloud["results"][0];
+    if (!r.contains("dataset_label") || r["dataset_label"].get<int>() < 0) continue;
+    ++labelled;
+    right += r["label"] == r["dataset_label"];
+  }
+  EXPECT_GT(labelled, 50);
+  EXPECT_GT(right, labelled * 8 / 10);
+  EXPECT_GT(classified["clouds_per_second"].get<double>(), 0.0);
+}
+
+TEST_F(CliTrain, SameSeedGivesTheSameModelWithOneOrTwoThreads) {
+  const fs::path one = dir_ / "one.json", two = dir_ / "two.json";
+  ASSERT_EQ(Train("-q --attribute random_label --weak 15 --threads 1 --out '" + one.string() + "'")
+                .status,
+            0);
+  ASSERT_EQ(Train("-q --attribute random_label --weak 15 --threads 2 --out '" + two.string() + "'")
+                .status,
+            0);
+  EXPECT_EQ(WithoutDate(ReadJson(one)), WithoutDate(ReadJson(two)));
+}
+
+TEST_F(CliTrain, OpenCvBackendWritesTheSameKindOfModel) {
+  const fs::path model = dir_ / "opencv.json";
+  const CliRun run = Train(
+      "-q --backend opencv --features baseline --attribute long_sleeves --weak 10 "
+      "--out '" +
+      model.string() + "'");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const json file = ReadJson(model);
+  EXPECT_EQ(file["feature_set"], "baseline");
+  EXPECT_FALSE(file["preprocessing"]["scale"].get<bool>());
+  EXPECT_EQ(file["provenance"]["backend"], "opencv");
+  for (const json& stump : file["stumps"]) EXPECT_LT(stump["feature"].get<int>(), 9);
+}
+
+TEST_F(CliTrain, BadInputIsOneLineAndWritesNothing) {
+  const fs::path out = dir_ / "m.json";
+  const std::string to = " --out '" + out.string() + "'";
+  ExpectInputError(Train("--attribute no_such" + to), "no_such");
+  ExpectInputError(Train("--attribute long_sleeves --features purple" + to), "purple");
+  ExpectInputError(RunTessera("train --dataset '" + (dir_ / "missing.h5").string() +
+                              "' --attribute long_sleeves" + to),
+                   "missing.h5");
+  ExpectInputError(Train("--attribute long_sleeves --weak 0" + to), "weak");
+  EXPECT_FALSE(fs::exists(out));
+  WriteFileBytes(out, "keep");
+  ExpectInputError(Train("--attribute long_sleeves" + to), "exists");
+  EXPECT_EQ(ReadFileBytes(out), "keep");
+}
+
+TEST_F(CliTrain, ClassifyRefusesDamagedModelsAndMissingInputs) {
+  const fs::path model = dir_ / "bad.json";
+  WriteFileBytes(model, R"({"format": "tessera-attribute-model", "schema_version": 1)");
+  ExpectInputError(
+      RunTessera("classify --model '" + model.string() + "' '" + dataset_.string() + "'"),
+      "bad.json");
+  const fs::path good = dir_ / "good.json";
+  ASSERT_EQ(Train("-q --attribute long_sleeves --weak 5 --out '" + good.string() + "'").status, 0);
+  ExpectInputError(
+      RunTessera("classify --model '" + good.string() + "' '" + (dir_ / "none.pcd").string() + "'"),
+      "none.pcd");
+}
+
+TEST_F(CliTrain, EvaluateStoresAnExperimentWithPredictions) {
+  const std::string before = ReadFileBytes(project_);
+  const CliRun run =
+      RunTessera("evaluate --json --project '" + project_.string() + "' " + Common() +
+                 " --rounds 1 --weak 10 --attributes long_sleeves,random_label "
+                 "--name smoke");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const json result = json::parse(run.out);
+  EXPECT_GT(result["predictions"].get<int>(), 0);
+  const json& sleeves = result["results"]["attributes"]["long_sleeves"]["cells"];
+  ASSERT_TRUE(sleeves.contains("ours/ycbcr/seq1"));
+  EXPECT_EQ(sleeves["ours/ycbcr/seq1"]["rounds"].size(), 1u);
+  EXPECT_TRUE(result["results"]["hog_available"].get<bool>());
+  // A second run of the same name is refused and leaves the project as it is.
+  const std::string after = ReadFileBytes(project_);
+  EXPECT_NE(after, before);
+  ExpectInputError(RunTessera("evaluate --project '" + project_.string() + "' " + Common() +
+                              " --rounds 1 --name smoke"),
+                   "smoke");
+  EXPECT_EQ(ReadFileBytes(project_), after);
+}
+
+}  // namespace
+}  // namespace tessera::testing
