@@ -48,6 +48,6 @@ tessera_target_warnings(tessera_features_bench)
 # Learner speed and memory: TrainBoost with 1 and 2 threads against cv::ml::Boost on one matrix
 # (docs/learner.md). Run: build/release/bench/tessera_boost_bench
 add_executable(tessera_boost_bench boost_bench.cc)
-target_link_libraries(tessera_boost_bench PRIVATE tessera_core benchmark::benchmark)
+target_link_libraries(tessera_boost_bench PRIVATE tessera_jobs benchmark::benchmark)
 target_include_directories(tessera_boost_bench PRIVATE ${CMAKE_SOURCE_DIR})
 tessera_target_warnings(tessera_boost_bench)

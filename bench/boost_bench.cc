@@ -1,7 +1,11 @@
 // Learner speed and memory (DESIGN.md, Learner): Tessera's own TrainBoost with 1 and 2 threads
 // against cv::ml::Boost, Real AdaBoost, depth-1 trees, weight trim 0.95, 100 weak classifiers,
-// on the same matrix: 4,000 training rows × 4,000 columns plus 2,000 held-out rows (synthetic
-// for now; MakeBenchData is the one place to swap in a real feature matrix).
+// on the same matrix: 4,000 training rows × 4,000 columns plus 2,000 held-out rows, synthetic;
+// or, with TESSERA_BENCH_DATASET=FILE.h5, taken from that dataset's real feature matrix (all 30
+// features with scaling, every sample; cached in TESSERA_BENCH_CACHE, default build/demo/cache):
+// the attribute TESSERA_BENCH_ATTRIBUTE (default long_sleeves), subjects split in halves, both
+// sides balanced, 4,000 columns spread evenly over those the voxel filter keeps on the training
+// side, copied into memory.
 // Run: build/release/bench/tessera_boost_bench
 // Counters: test_accuracy on the held-out rows; peak_rss_MB the process's peak RSS during the
 // benchmark (getrusage, after resetting the peak via /proc/self/clear_refs when the kernel allows
@@ -12,11 +16,15 @@
 #include <sys/resource.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <random>
+#include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "app/jobs/training.h"
 #include "core/boost/boost.h"
 
 using namespace tessera;
@@ -28,6 +36,8 @@ constexpr size_t kTestRows = 2000;
 constexpr size_t kColumns = 4000;
 
 struct BenchData {
+  size_t train_rows = kTrainRows;
+  size_t test_rows = kTestRows;
   std::vector<float> values;  // row-major, (train + test) × columns
   std::vector<uint8_t> labels;
   DenseFeatureRows matrix{nullptr, 0, 0};
@@ -58,13 +68,59 @@ void FillSynthetic(BenchData& d) {
   }
 }
 
+std::string Env(const char* name, const char* fallback) {
+  const char* value = std::getenv(name);
+  return value && *value ? value : fallback;
+}
+
+void FillReal(BenchData& d, const std::string& dataset) {
+  TrainingData::Options options;
+  options.cache_dir = Env("TESSERA_BENCH_CACHE", "build/demo/cache");
+  options.frame_step = 1;
+  TrainingData data(dataset, options);
+  NullProgress progress;
+  const FeatureCache& matrix = data.Matrix(true, progress, {});
+  const std::vector<int8_t>& labels = data.Labels(Env("TESSERA_BENCH_ATTRIBUTE", "long_sleeves"));
+  const auto& samples = data.eval_samples();
+  const std::vector<bool> train_subject =
+      SplitSubjects(SubjectLabels(samples, labels, data.subject_count()), 1);
+  std::vector<uint32_t> sides[2];
+  for (uint32_t row : KeepLabelled(data.rows(), labels).rows) {
+    sides[train_subject[static_cast<size_t>(samples[row].subject)] ? 0 : 1].push_back(row);
+  }
+  const std::vector<uint32_t> train = BalanceByUndersampling(sides[0], labels, 2);
+  const std::vector<uint32_t> test = BalanceByUndersampling(sides[1], labels, 3);
+  const std::vector<uint32_t> kept =
+      TrainingColumns(matrix, data.set(), FeatureSetNamed("all"), train, 0.3);
+  std::vector<uint32_t> columns;
+  for (size_t k = 0; k < kColumns && kept.size() >= kColumns; ++k) {
+    columns.push_back(kept[k * kept.size() / kColumns]);
+  }
+  if (columns.empty()) throw std::runtime_error("the voxel filter kept fewer than 4,000 columns");
+  d.train_rows = train.size();
+  d.test_rows = test.size();
+  d.values.resize((train.size() + test.size()) * kColumns);
+  size_t r = 0;
+  for (const auto* rows : {&train, &test}) {
+    for (uint32_t row : *rows) {
+      matrix.Gather(row, columns, std::span<float>(d.values.data() + r++ * kColumns, kColumns));
+      d.labels.push_back(static_cast<uint8_t>(labels[row]));
+    }
+  }
+}
+
 const BenchData& Data() {
   static const BenchData* data = [] {
     auto* d = new BenchData;
-    FillSynthetic(*d);
-    d->matrix = DenseFeatureRows(d->values.data(), kTrainRows + kTestRows, kColumns);
+    const std::string dataset = Env("TESSERA_BENCH_DATASET", "");
+    if (dataset.empty()) {
+      FillSynthetic(*d);
+    } else {
+      FillReal(*d, dataset);
+    }
+    d->matrix = DenseFeatureRows(d->values.data(), d->train_rows + d->test_rows, kColumns);
     d->train.matrix = &d->matrix;
-    for (uint32_t r = 0; r < kTrainRows; ++r) {
+    for (uint32_t r = 0; r < d->train_rows; ++r) {
       d->train.rows.push_back(r);
       d->train.labels.push_back(d->labels[r]);
     }
@@ -76,12 +132,12 @@ const BenchData& Data() {
 
 double TestAccuracy(const BoostModel& model, const BenchData& d) {
   size_t correct = 0;
-  for (size_t r = kTrainRows; r < kTrainRows + kTestRows; ++r) {
+  for (size_t r = d.train_rows; r < d.train_rows + d.test_rows; ++r) {
     const float* row = d.values.data() + r * kColumns;
     const double score = BoostScore(model, [&](uint32_t c) { return static_cast<double>(row[c]); });
     correct += (score > 0) == (d.labels[r] == 1);
   }
-  return static_cast<double>(correct) / static_cast<double>(kTestRows);
+  return static_cast<double>(correct) / static_cast<double>(d.test_rows);
 }
 
 double CurrentRssMb() {
@@ -130,6 +186,8 @@ void Run(benchmark::State& state, Train train) {
   state.counters["base_rss_MB"] = base;
   state.counters["train_extra_MB"] = PeakRssMb() - base;
   state.counters["peak_reset"] = reset ? 1 : 0;
+  state.counters["train_rows"] = static_cast<double>(d.train_rows);
+  state.counters["matrix_MB"] = static_cast<double>(d.train_rows * kColumns * sizeof(float)) / 1e6;
 }
 
 void BM_Own(benchmark::State& state) {

@@ -130,7 +130,6 @@ std::vector<FailureCase> RankFailures(const std::vector<PredictionRow>& predicti
   return cases;
 }
 
-
 cv::Mat FailureTile(const DatasetSample& with_crops, const FailureCase& f) {
   const int crop_w = kCropWidth * kZoom, crop_h = kCropHeight * kZoom;
   const int caption_top = kMargin + crop_h + kMargin;

@@ -2,6 +2,7 @@
 target_sources(tessera_core PRIVATE
   attribute_model.cc
   classifier.cc
+  masked_colour.cc
   masked_features.cc
   model_from_json.cc
   point_binner.cc

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+
+#include "core/features/preprocess.h"
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -103,9 +105,9 @@ struct PointBinner::Runs {
 
 PointBinner::PointBinner(const TessellationOptions& box, const std::vector<VoxelBounds>& voxels)
     : lookup_(box, voxels),
-      half_depth_(static_cast<float>(box.box_depth / 2.0)),
-      half_width_(static_cast<float>(box.box_width / 2.0)),
-      top_(static_cast<float>(box.box_height)),
+      half_depth_(FloatAtMost(box.box_depth / 2.0)),
+      half_width_(FloatAtMost(box.box_width / 2.0)),
+      top_(FloatAtMost(box.box_height)),
       voxels_(voxels.size()) {}
 
 void PointBinner::Bin(const ScaledCloudView& cloud, uint32_t count) {
@@ -146,6 +148,7 @@ void PointBinner::Bin(const ScaledCloudView& cloud, uint32_t count) {
   Transpose(p, v[0], v[1], v[2]);
   v[2] = ScaleZ(v[2], lanes.z_factor);
   __m128 in = _mm_castsi128_ps(_mm_set1_epi32(-1));
+#pragma GCC unroll 3
   for (int a = 0; a < 3; ++a) {
     in = _mm_and_ps(in,
                     _mm_and_ps(_mm_cmpge_ps(v[a], lanes.lo[a]), _mm_cmple_ps(v[a], lanes.hi[a])));
@@ -165,19 +168,17 @@ void PointBinner::Bin(const ScaledCloudView& cloud, uint32_t count) {
 void PointBinner::Distribute(std::span<const Run> runs) {
   for (auto& v : voxels_) v.size = 0;
   for (const Run& run : runs) {
-    for (const uint32_t v : lookup_.Voxels(run.set)) voxels_[v].size += run.end - run.begin;
-  }
-  for (auto& v : voxels_) {
-    if (v.buffer.size() < v.size + kBlock) v.buffer.resize(v.size + kBlock);
-    v.size = 0;
-  }
-  for (const Run& run : runs) {
+    const uint32_t length = run.end - run.begin;
     for (const uint32_t v : lookup_.Voxels(run.set)) {
-      uint32_t* to = voxels_[v].buffer.data() + voxels_[v].size;
-      for (uint32_t k = run.begin; k < run.end; k += kBlock, to += kBlock) {
-        std::memcpy(to, &run_points_[k], kBlock * sizeof(uint32_t));  // fixed size: inlined
+      VoxelPoints& to = voxels_[v];
+      if (to.buffer.size() < to.size + length + kBlock) [[unlikely]] {
+        to.buffer.resize(2 * (to.size + length + kBlock));  // grows until the largest cloud fits
       }
-      voxels_[v].size += run.end - run.begin;
+      uint32_t* out = to.buffer.data() + to.size;
+      for (uint32_t k = run.begin; k < run.end; k += kBlock, out += kBlock) {
+        std::memcpy(out, &run_points_[k], kBlock * sizeof(uint32_t));  // fixed size: inlined
+      }
+      to.size += length;
     }
   }
 }

@@ -1,6 +1,7 @@
 #include "core/features/preprocess.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace tessera {
@@ -28,11 +29,16 @@ PointCloud ScaleToHeight(const PointCloud& crop, double height) {
   return scaled;
 }
 
+float FloatAtMost(double bound) {
+  const auto f = static_cast<float>(bound);
+  return static_cast<double>(f) > bound ? std::nextafter(f, -std::numeric_limits<float>::infinity())
+                                        : f;
+}
+
 PointCloud CropToBox(const PointCloud& crop, const TessellationOptions& options) {
-  // Compared in float, the points' own precision, so a point stored on a face (0.3f) is inside.
-  const auto half_depth = static_cast<float>(options.box_depth / 2.0);
-  const auto half_width = static_cast<float>(options.box_width / 2.0);
-  const auto top = static_cast<float>(options.box_height);
+  const float half_depth = FloatAtMost(options.box_depth / 2.0);
+  const float half_width = FloatAtMost(options.box_width / 2.0);
+  const float top = FloatAtMost(options.box_height);
   PointCloud kept;
   for (size_t i = 0; i < crop.size(); ++i) {
     const float* p = &crop.xyz[3 * i];

@@ -41,3 +41,10 @@ tessera_add_test(tessera_report_test
   SOURCES report_job_test.cc
   LIBS tessera_jobs nlohmann_json::nlohmann_json opencv_imgcodecs
   LABELS app)
+
+# find_package(Tessera) from an outside project: install the core, build examples/classify_pcd.
+add_test(NAME sdk_example_classifies_a_pcd_file
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_sdk_example.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_SOURCE_DIR} $<TARGET_FILE:tessera> ${CMAKE_BINARY_DIR}/test_data/sdk)
+set_tests_properties(sdk_example_classifies_a_pcd_file PROPERTIES LABELS app SKIP_RETURN_CODE 77
+                     TIMEOUT 300)

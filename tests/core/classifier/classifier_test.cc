@@ -451,12 +451,13 @@ TEST(VoxelLookup, FourAtOnceGiveWhatOneAtATimeGives) {
   const std::vector<VoxelBounds> voxels = AwkwardVoxels(rng, 100);
   const std::vector<std::array<float, 3>> p = AwkwardPoints(rng, voxels, 40000);
   const VoxelLookup lookup(DefaultSet().options, voxels);
+  const VoxelLookup::Lanes lanes = lookup.MakeLanes();
   for (size_t k = 0; k + 4 <= p.size(); k += 4) {
     // A random half of the lanes is dropped: they must get list 0.
     const bool keep[4] = {rng() % 2 == 0, rng() % 2 == 0, rng() % 2 == 0, rng() % 2 == 0};
     const __m128 mask = _mm_castsi128_ps(_mm_setr_epi32(-keep[0], -keep[1], -keep[2], -keep[3]));
     uint32_t sets[4];
-    lookup.SetsOf(_mm_setr_ps(p[k][0], p[k + 1][0], p[k + 2][0], p[k + 3][0]),
+    lookup.SetsOf(lanes, _mm_setr_ps(p[k][0], p[k + 1][0], p[k + 2][0], p[k + 3][0]),
                   _mm_setr_ps(p[k][1], p[k + 1][1], p[k + 2][1], p[k + 3][1]),
                   _mm_setr_ps(p[k][2], p[k + 1][2], p[k + 2][2], p[k + 3][2]), mask, sets);
     for (size_t j = 0; j < 4; ++j) {

@@ -178,21 +178,25 @@ TEST(FeatureRow, EachPointIsCountedOnceInEachTessellation) {
   }
 }
 
-// Known limit (reported): CropToBox keeps 0.3f (> 0.3 in double) as on the face, but the voxels'
-// faces are compared in double, so on a box whose x/y faces are not float-exact such a point is
-// outside every voxel of a grid that fits B exactly. Here it is pinned so a change is noticed.
-TEST(FeatureRow, APointStoredOnANonExactFaceIsInNoExactFitVoxel) {
+// CropToBox compares as doubles, as the voxels do: 0.29999998f is inside B and in exactly one
+// voxel of each tessellation; 0.3f (> 0.3) is outside B, where only protruding grids reach.
+TEST(FeatureRow, APointOnAFaceIsInBExactlyWhenItIsInAVoxel) {
   const TessellationSet set = GenerateTessellations();  // x faces at ±0.3
-  PointCloud cloud;
-  cloud.xyz = {0.3f, 0.0f, 0.5f};
-  cloud.width = 1;
-  cloud.height = 1;
-  ASSERT_EQ(CropToBox(cloud, set.options).size(), 1u);
-  int holders = 0;
-  for (const Voxel& v : set.voxels) {
-    holders += v.Contains(0.3f, 0.0, 0.5) ? 1 : 0;
+  for (const float x : {0.3f, 0.29999998f, -0.3f, -0.29999998f}) {
+    PointCloud cloud;
+    cloud.xyz = {x, 0.0f, 0.5f};
+    cloud.width = 1;
+    cloud.height = 1;
+    const bool inside = CropToBox(cloud, set.options).size() == 1;
+    int holders = 0;
+    for (const Voxel& v : set.voxels) holders += v.Contains(x, 0.0, 0.5) ? 1 : 0;
+    if (inside) {
+      EXPECT_EQ(holders, static_cast<int>(set.tessellations.size())) << x;
+    } else {
+      EXPECT_LT(holders, static_cast<int>(set.tessellations.size())) << x;
+    }
+    EXPECT_EQ(inside, std::abs(x) < 0.3f) << x;
   }
-  EXPECT_LT(holders, static_cast<int>(set.tessellations.size()));
 }
 
 TEST(FeatureRow, AnEmptyCloudHasEveryFeatureMissing) {

@@ -39,18 +39,31 @@ TEST(Preprocess, ScaleToHeightStretchesZOnly) {
 }
 
 TEST(Preprocess, CropToBoxKeepsTheClosedBoxWithColours) {
-  TessellationOptions options;  // W 0.6 along y, D 0.6 along x, H 1.8
-  options.box_width = 0.4;
-  const PointCloud cropped = CropToBox(Cloud({{0.3f, 0.2f, 1.8f},      // on three outer faces: kept
-                                              {0.31f, 0.0f, 1.0f},     // beyond D/2 in x
-                                              {0.0f, 0.21f, 1.0f},     // beyond W/2 = 0.2 in y
-                                              {0.0f, 0.0f, -0.01f},    // below the floor
-                                              {0.0f, 0.0f, 1.81f},     // above H
-                                              {-0.3f, -0.2f, 0.0f}}),  // the other corner: kept
+  TessellationOptions options;  // faces exact in float: x, y at ±0.25, z at 0 and 1.5
+  options.box_width = 0.5;
+  options.box_depth = 0.5;
+  options.box_height = 1.5;
+  const PointCloud cropped = CropToBox(Cloud({{0.25f, 0.25f, 1.5f},  // on three outer faces: kept
+                                              {0.26f, 0.0f, 1.0f},   // beyond D/2 in x
+                                              {0.0f, 0.26f, 1.0f},   // beyond W/2 in y
+                                              {0.0f, 0.0f, -0.01f},  // below the floor
+                                              {0.0f, 0.0f, 1.51f},   // above H
+                                              {-0.25f, -0.25f, 0.0f}}),  // the other corner: kept
                                        options);
   ASSERT_EQ(cropped.size(), 2u);
-  EXPECT_FLOAT_EQ(cropped.xyz[3], -0.3f);
+  EXPECT_FLOAT_EQ(cropped.xyz[3], -0.25f);
   EXPECT_EQ(cropped.rgb, (std::vector<uint8_t>{0, 0, 0, 5, 5, 5}));
+}
+
+// 0.3f is 0.30000001 and 1.8f is 1.79999995: inside or not as doubles, as the voxels see them.
+TEST(Preprocess, CropToBoxComparesAsDoublesLikeTheVoxels) {
+  const PointCloud cropped =
+      CropToBox(Cloud({{0.3f, 0.0f, 1.0f}, {-0.3f, 0.0f, 1.0f}, {0.0f, 0.29999998f, 1.8f}}), {});
+  ASSERT_EQ(cropped.size(), 1u);
+  EXPECT_FLOAT_EQ(cropped.xyz[1], 0.29999998f);
+  EXPECT_EQ(FloatAtMost(0.25), 0.25f);
+  EXPECT_LT(static_cast<double>(FloatAtMost(0.3)), 0.3);
+  EXPECT_GT(static_cast<double>(std::nextafter(FloatAtMost(0.3), 1.0f)), 0.3);
 }
 
 TEST(Preprocess, VoxelFilterDropsVoxelsSparseInThirtyPercentOrMore) {

@@ -1,0 +1,26 @@
+#pragma once
+
+// The colour features of the classifier's per-voxel features (masked_features.h). Not part of
+// the public interface.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/classifier/masked_features.h"
+
+namespace tessera {
+
+// f13-f30 of `mask` for the points `indices` of a coloured cloud, into f[12..29].
+void ComputeMaskedColourFeatures(const ScaledCloudView& cloud, std::span<const uint32_t> indices,
+                                 FeatureMask mask, FeatureScratch& scratch, double* f);
+
+// The first n elements of a scratch buffer, which only ever grows (resizing down and up again
+// would write every element anew).
+template <typename T>
+std::span<T> Buffer(std::vector<T>& buffer, size_t n) {
+  if (buffer.size() < n) buffer.resize(n);
+  return {buffer.data(), n};
+}
+
+}  // namespace tessera
