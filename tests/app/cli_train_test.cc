@@ -151,5 +151,26 @@ TEST_F(CliTrain, EvaluateStoresAnExperimentWithPredictions) {
   EXPECT_EQ(ReadFileBytes(project_), after);
 }
 
+// Same seed, same numbers, whatever the thread count (DESIGN.md, Determinism): the results and
+// every stored prediction of two runs with 1 and 2 threads are equal.
+TEST_F(CliTrain, EvaluateGivesTheSameNumbersWithOneOrTwoThreads) {
+  json results[2];
+  for (int threads = 1; threads <= 2; ++threads) {
+    const CliRun run =
+        RunTessera("evaluate --json --project '" + project_.string() + "' " + Common() +
+                   " --rounds 2 --weak 10 --attributes long_sleeves,random_label --threads " +
+                   std::to_string(threads) + " --name threads" + std::to_string(threads));
+    ASSERT_EQ(run.status, 0) << run.err;
+    results[threads - 1] = json::parse(run.out)["results"];
+  }
+  EXPECT_EQ(results[0], results[1]);
+  const CliRun failures = RunTessera("failures --json --project '" + project_.string() +
+                                     "' threads1 --attribute long_sleeves");
+  const CliRun failures2 = RunTessera("failures --json --project '" + project_.string() +
+                                      "' threads2 --attribute long_sleeves");
+  ASSERT_EQ(failures.status, 0) << failures.err;
+  EXPECT_EQ(failures.out, failures2.out);
+}
+
 }  // namespace
 }  // namespace tessera::testing
