@@ -43,15 +43,6 @@ std::vector<Training> TrainingsOf(const std::vector<EvalCell>& cells) {
   return trainings;
 }
 
-std::string UtcStamp() {
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y%m%d-%H%M%S", &utc);
-  return text;
-}
-
 json CountsJson(const BinaryCounts& c) {
   auto number = [](double v) { return std::isnan(v) ? json(nullptr) : json(v); };
   return {{"accuracy", number(c.Accuracy())},
@@ -216,7 +207,7 @@ class Evaluation {
       for (const EvalCell& cell : training.cells) ++run.skipped[cell.Key()];
       return;
     }
-    Scorer scorer = TrainScorer(run, training, train);
+    Scorer scorer = TrainScorer(run, training, train, seed);
     const std::vector<double> train_scores = scorer(train);
     for (const EvalCell& cell : training.cells) {
       std::vector<uint32_t> test = Filter(test_side, run, [&](const EvalSample& s) {
@@ -237,11 +228,10 @@ class Evaluation {
   using Scorer = std::function<std::vector<double>(const std::vector<uint32_t>&)>;
 
   Scorer TrainScorer(AttributeRun& run, const Training& training,
-                     const std::vector<uint32_t>& train) {
+                     const std::vector<uint32_t>& train, uint64_t seed) {
     const std::vector<int8_t>& labels = *run.labels;
     if (training.method == "hog") {
-      const HogSvm svm = TrainHogOnRows(hog_, data_.eval_samples(), train, labels,
-                                        ProtocolSeed(options_.protocol.seed, {train.size()}));
+      const HogSvm svm = TrainHogOnRows(hog_, data_.eval_samples(), train, labels, seed);
       return [this, svm](const std::vector<uint32_t>& rows) { return ScoreHog(hog_, svm, rows); };
     }
     const FeatureSetInfo& features = FeatureSetNamed(training.features);
@@ -371,6 +361,19 @@ json ResultsJson(const EvaluateOptions& options, const std::vector<EvalCell>& ce
           {"attributes", attributes}};
 }
 
+// evaluate-20261213-205002: the UTC time without separators, safe as a folder name.
+std::string DefaultExperimentName() {
+  std::string stamp;
+  for (const char c : UtcTimeIso()) {
+    if (c == 'T') {
+      stamp += '-';
+    } else if (c >= '0' && c <= '9') {
+      stamp += c;
+    }
+  }
+  return "evaluate-" + stamp;
+}
+
 }  // namespace
 
 std::string EvalCell::Key() const {
@@ -422,7 +425,7 @@ EvaluateResult RunEvaluate(const EvaluateOptions& options, ProgressSink& progres
   }
   const auto start = std::chrono::steady_clock::now();
   EvaluateResult result;
-  result.name = options.name.empty() ? "evaluate-" + UtcStamp() : options.name;
+  result.name = options.name.empty() ? DefaultExperimentName() : options.name;
   {
     const ProjectDatabase db =
         ProjectDatabase::Open(options.project, ProjectDatabase::Access::kRead);

@@ -15,15 +15,6 @@
 namespace tessera {
 namespace {
 
-std::string UtcNow() {
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return text;
-}
-
 nlohmann::json OptionsJson(const TrainJobOptions& o) {
   return {{"attribute", o.attribute},
           {"feature_set", o.feature_set},
@@ -92,7 +83,7 @@ std::string ModelProvenance(const std::filesystem::path& dataset, const std::str
       {"options", nlohmann::json::parse(options_json)},
       {"backend", backend},
       {"tool_version", std::string(TESSERA_VERSION) + " (" + TESSERA_GIT_COMMIT + ")"},
-      {"created_at", UtcNow()}}
+      {"created_at", UtcTimeIso()}}
       .dump();
 }
 

@@ -61,6 +61,9 @@ class TrainingData {
   int subject_count_ = 0;
 };
 
+// The current UTC time, ISO 8601 (2026-12-13T20:50:02Z): model provenance, experiment names.
+std::string UtcTimeIso();
+
 // ${XDG_CACHE_HOME:-$HOME/.cache}/tessera/features, or ./.tessera-cache when neither is set.
 std::filesystem::path DefaultFeatureCacheDir();
 

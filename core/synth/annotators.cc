@@ -7,17 +7,6 @@
 namespace tessera::synth {
 namespace {
 
-// Seeds are keyed by names, not positions, so adding a person or an annotator leaves every other
-// vote as it was.
-uint64_t Fnv1a(std::string_view text) {
-  uint64_t h = 0xCBF29CE484222325ull;
-  for (const char c : text) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 0x100000001B3ull;
-  }
-  return h;
-}
-
 std::string Vote(int truth, bool ambiguous, const AnnotatorOptions& o, Rng& rng) {
   const double unsure = ambiguous ? o.ambiguous_unsure : o.clear_unsure;
   const double error = ambiguous ? o.ambiguous_error : o.clear_error;

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <numbers>
+#include <string_view>
 
 namespace tessera::synth {
 
@@ -21,6 +22,17 @@ inline uint64_t SeedFor(uint64_t base, std::initializer_list<uint64_t> path) {
   uint64_t s = Mix64(base);
   for (uint64_t p : path) s = Mix64(s ^ Mix64(p + 0x632BE59BD9B4E019ull));
   return s;
+}
+
+// FNV-1a of a text: seeds and keys follow names, not positions, so adding a person, an annotator
+// or an attribute leaves every other one as it was.
+inline uint64_t Fnv1a(std::string_view text) {
+  uint64_t h = 0xCBF29CE484222325ull;
+  for (const char c : text) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001B3ull;
+  }
+  return h;
 }
 
 // xoshiro256** with its own uniform and normal draws. The standard library's distributions are not

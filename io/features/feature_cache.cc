@@ -24,6 +24,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/synth/random.h"
 #include "core/util/error.h"
 
 namespace tessera {
@@ -72,23 +73,11 @@ std::string Number(double value) {  // shortest text that reads back as the same
   return std::string(buffer, end);
 }
 
-// FNV-1a: the file name only needs to spread keys; the header holds the whole key.
-uint64_t NameHash(const std::string& text) {
-  uint64_t hash = 14695981039346656037ull;
-  for (const char c : text) {
-    hash ^= static_cast<uint8_t>(c);
-    hash *= 1099511628211ull;
-  }
-  return hash;
-}
-
 std::string SelectionKey(const std::vector<uint32_t>& samples) {
   if (samples.empty()) return "all";
-  uint64_t h = 1469598103934665603ull;  // FNV-1a over the row numbers
-  for (uint32_t row : samples) {
-    for (int b = 0; b < 4; ++b) h = (h ^ ((row >> (8 * b)) & 0xffu)) * 1099511628211ull;
-  }
-  return std::to_string(samples.size()) + " " + Hex(h, 16);
+  const std::string_view bytes(reinterpret_cast<const char*>(samples.data()),
+                               samples.size() * sizeof(uint32_t));
+  return std::to_string(samples.size()) + " " + Hex(synth::Fnv1a(bytes), 16);
 }
 
 std::string CacheKey(const std::string& dataset_hash, const TessellationSet& set,
@@ -462,7 +451,7 @@ FeatureCache FeatureCache::OpenOrBuild(const fs::path& dataset_path, const Datas
   }
   Expected e;
   e.key = CacheKey(FileContentHash(dataset_path), set, preprocessing, options.samples);
-  e.path = options.cache_dir / ("features-" + Hex(NameHash(e.key), 16) + ".f32cache");
+  e.path = options.cache_dir / ("features-" + Hex(synth::Fnv1a(e.key), 16) + ".f32cache");
   e.rows = samples.size();
   e.columns = FeatureColumnCount(set);
   FeatureCache cache;
