@@ -2,10 +2,12 @@
 // against cv::ml::Boost, Real AdaBoost, depth-1 trees, weight trim 0.95, 100 weak classifiers,
 // on the same matrix: 4,000 training rows × 4,000 columns plus 2,000 held-out rows, synthetic;
 // or, with TESSERA_BENCH_DATASET=FILE.h5, taken from that dataset's real feature matrix (all 30
-// features with scaling, every sample; cached in TESSERA_BENCH_CACHE, default build/demo/cache):
-// the attribute TESSERA_BENCH_ATTRIBUTE (default long_sleeves), subjects split in halves, both
-// sides balanced, 4,000 columns spread evenly over those the voxel filter keeps on the training
-// side, copied into memory.
+// features with scaling; every sample, or every TESSERA_BENCH_FRAME_STEP-th frame of sequences
+// 2-4 as the protocol keeps them; cached in TESSERA_BENCH_CACHE, default build/demo/cache): the
+// attribute TESSERA_BENCH_ATTRIBUTE (default long_sleeves), subjects split in halves, both sides
+// balanced and cut to at most 4,000 training and 2,000 test rows (evenly over the balanced
+// rows), 4,000 columns spread evenly over those the voxel filter keeps on the training side,
+// copied into memory.
 // Run: build/release/bench/tessera_boost_bench
 // Counters: test_accuracy on the held-out rows; peak_rss_MB the process's peak RSS during the
 // benchmark (getrusage, after resetting the peak via /proc/self/clear_refs when the kernel allows
@@ -73,10 +75,19 @@ std::string Env(const char* name, const char* fallback) {
   return value && *value ? value : fallback;
 }
 
+// At most n of `rows`, spread evenly over them: the balanced rows are in sample order, so the cut
+// keeps both classes near even and every subject.
+std::vector<uint32_t> EvenlyAtMost(const std::vector<uint32_t>& rows, size_t n) {
+  if (rows.size() <= n) return rows;
+  std::vector<uint32_t> kept;
+  for (size_t k = 0; k < n; ++k) kept.push_back(rows[k * rows.size() / n]);
+  return kept;
+}
+
 void FillReal(BenchData& d, const std::string& dataset) {
   TrainingData::Options options;
   options.cache_dir = Env("TESSERA_BENCH_CACHE", "build/demo/cache");
-  options.frame_step = 1;
+  options.frame_step = std::stoi(Env("TESSERA_BENCH_FRAME_STEP", "1"));
   TrainingData data(dataset, options);
   NullProgress progress;
   const FeatureCache& matrix = data.Matrix(true, progress, {});
@@ -88,8 +99,10 @@ void FillReal(BenchData& d, const std::string& dataset) {
   for (uint32_t row : KeepLabelled(data.rows(), labels).rows) {
     sides[train_subject[static_cast<size_t>(samples[row].subject)] ? 0 : 1].push_back(row);
   }
-  const std::vector<uint32_t> train = BalanceByUndersampling(sides[0], labels, 2);
-  const std::vector<uint32_t> test = BalanceByUndersampling(sides[1], labels, 3);
+  const std::vector<uint32_t> train =
+      EvenlyAtMost(BalanceByUndersampling(sides[0], labels, 2), kTrainRows);
+  const std::vector<uint32_t> test =
+      EvenlyAtMost(BalanceByUndersampling(sides[1], labels, 3), kTestRows);
   const std::vector<uint32_t> kept =
       TrainingColumns(matrix, data.set(), FeatureSetNamed("all"), train, 0.3);
   std::vector<uint32_t> columns;

@@ -7,6 +7,9 @@ add_library(tessera_jobs
   export_job.cc
   evaluate_hog.cc
   evaluate_job.cc
+  evaluate_results.cc
+  evaluate_rounds.cc
+  evaluate_splits.cc
   export_samples.cc
   labels_job.cc
   votes_job.cc

@@ -37,7 +37,10 @@ struct EvaluateOptions {
   ProtocolOptions protocol;
   LearnerOptions learner;
   TrainingData::Options data;
-  std::string name;    // experiment name; empty: "evaluate-<UTC date and time>"
+  std::string name;  // experiment name; empty: "evaluate-<UTC date and time>"
+  // The official SRL split lists (docs/evaluation.md, Official split lists): each pair of lists
+  // is one round of its category on its subset, in place of random sub-sampling. Empty: none.
+  std::filesystem::path splits;
   void Check() const;  // throws std::invalid_argument
 };
 
@@ -47,10 +50,12 @@ struct EvaluateResult {
   std::string results_json;  // what the experiment stores (docs/evaluation.md)
   int64_t predictions = 0;
   double seconds = 0.0;
+  std::vector<std::string> warnings;  // also in the results JSON: unmatched list entries, ...
 };
 
-// Reads the dataset and checks the project before any work; stores the experiment with all its
-// predictions in one transaction at the end (an interrupted run stores nothing).
+// Reads the dataset (and the split lists) and checks the project before any work; stores the
+// experiment with all its predictions in one transaction at the end (an interrupted run stores
+// nothing).
 EvaluateResult RunEvaluate(const EvaluateOptions& options, ProgressSink& progress,
                            const std::stop_token& stop = {});
 

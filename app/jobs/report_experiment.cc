@@ -73,6 +73,12 @@ Experiment LoadExperiment(const ProjectDatabase& db, const std::string& name_or_
   return e;
 }
 
+// Whether a cell has a result of at least one round (an evaluation lists the cells it skipped too,
+// with their reason; older ones list only the cells that ran).
+bool HasResults(const json* cell) {
+  return cell != nullptr && (!cell->contains("skipped") || (*cell)["skipped"].is_null());
+}
+
 std::string MainCell(const Experiment& e, const std::string& attribute) {
   std::vector<std::string> prefixes;
   for (const char* f : {"ycbcr", "hsv", "rgb", "all", "scaling", "extents", "baseline"}) {
@@ -81,7 +87,7 @@ std::string MainCell(const Experiment& e, const std::string& attribute) {
   prefixes.push_back("hog/");
   for (const std::string& prefix : prefixes) {
     for (const std::string& subset : SubsetsWidestFirst()) {
-      if (e.Cell(attribute, prefix + subset) != nullptr) return prefix + subset;
+      if (HasResults(e.Cell(attribute, prefix + subset))) return prefix + subset;
     }
   }
   // A feature set or subset this report does not know: any ours cell, else anything.
@@ -89,6 +95,7 @@ std::string MainCell(const Experiment& e, const std::string& attribute) {
   if (cells == nullptr || !cells->is_object()) return "";
   std::string any;
   for (const auto& [key, value] : cells->items()) {
+    if (!HasResults(&value)) continue;
     if (key.rfind("ours/", 0) == 0) return key;
     if (any.empty()) any = key;
   }

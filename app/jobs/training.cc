@@ -1,5 +1,6 @@
 #include "app/jobs/training.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <ctime>
@@ -65,6 +66,18 @@ TrainingData::TrainingData(std::filesystem::path dataset, Options options)
   if (options_.cache_dir.empty()) options_.cache_dir = DefaultFeatureCacheDir();
   eval_samples_ = EvalSamplesOf(dataset_.contents(), &subject_count_);
   rows_ = SubsampleFrames(eval_samples_, options_.frame_step);
+}
+
+void TrainingData::SelectRows(std::vector<uint32_t> rows) {
+  if (matrices_[0] || matrices_[1]) {
+    throw std::logic_error("TrainingData::SelectRows after a matrix was opened");
+  }
+  if (!std::is_sorted(rows.begin(), rows.end()) ||
+      std::adjacent_find(rows.begin(), rows.end()) != rows.end() ||
+      (!rows.empty() && rows.back() >= eval_samples_.size())) {
+    throw std::invalid_argument("TrainingData::SelectRows: rows must ascend within the dataset");
+  }
+  rows_ = std::move(rows);
 }
 
 const FeatureCache& TrainingData::Matrix(bool scaled, ProgressSink& progress,

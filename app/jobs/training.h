@@ -45,6 +45,9 @@ class TrainingData {
   const std::vector<EvalSample>& eval_samples() const { return eval_samples_; }
   // The rows the frame subsampling keeps (SubsampleFrames with options().frame_step).
   const std::vector<uint32_t>& rows() const { return rows_; }
+  // Replaces those rows (ascending, each below the sample count) before the first Matrix call:
+  // official split lists are subsampled already and name the rows themselves.
+  void SelectRows(std::vector<uint32_t> rows);
   int subject_count() const { return subject_count_; }
   // Sample label codes of an attribute; InputError naming the file when it has no such attribute.
   const std::vector<int8_t>& Labels(const std::string& attribute) const;

@@ -9,6 +9,7 @@ target_sources(tessera_core PRIVATE
   stump_search.cc
 )
 target_link_libraries(tessera_core PRIVATE opencv_ml Threads::Threads)
-# The split scan is most of a round: let its square roots vectorise (errno is never read).
+# The split scan is most of a round: let its square roots vectorise (errno is never read), with
+# no fused multiply-add in any CPU's clone (it would round differently from the others).
 set_source_files_properties(stump_search.cc TARGET_DIRECTORY tessera_core
-                            PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")
+                            PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-ffp-contract=off")

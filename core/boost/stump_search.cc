@@ -45,42 +45,54 @@ struct ColumnScan {
   }
 };
 
-// Histograms of one column from the active-row lists. The classes are interleaved: two
-// independent chains of additions instead of one when neighbouring rows share a bin.
-void AccumulateSparse(const uint8_t* codes, const ActiveRows& active, ColumnScan& h) {
-  const std::vector<uint32_t>& pr = active.positive_rows;
-  const std::vector<uint32_t>& nr = active.negative_rows;
-  const std::vector<double>& pw = active.positive_weights;
-  const std::vector<double>& nw = active.negative_weights;
-  const size_t both = std::min(pr.size(), nr.size());
-  for (size_t i = 0; i < both; ++i) {
-    h.pos[codes[pr[i]]] += pw[i];
-    h.neg[codes[nr[i]]] += nw[i];
+// Up to kGroup columns' histograms are built in one walk over the rows, each row's weight (and,
+// from the active-row lists, its index) loaded once for all of them.
+constexpr size_t kGroup = 4;
+using GroupCodes = std::array<const uint8_t*, kGroup>;
+using GroupScans = std::array<ColumnScan, kGroup>;
+
+// Rows [0, n) of one class: from every row's weight (trimmed rows weigh 0) when `rows` is null,
+// else the rows listed.
+template <size_t K>
+void AccumulateClass(const GroupCodes& codes, const uint32_t* rows, const double* w, size_t n,
+                     Histogram ColumnScan::*side, GroupScans& h) {
+  for (size_t i = 0; i < n; ++i) {
+    const size_t row = rows != nullptr ? rows[i] : i;
+    for (size_t k = 0; k < K; ++k) (h[k].*side)[codes[k][row]] += w[i];
   }
-  for (size_t i = both; i < pr.size(); ++i) h.pos[codes[pr[i]]] += pw[i];
-  for (size_t i = both; i < nr.size(); ++i) h.neg[codes[nr[i]]] += nw[i];
 }
 
-// Histograms of one column from every row's weight, trimmed rows weighing 0.
-void AccumulateDense(const uint8_t* codes, const ActiveRows& active, ColumnScan& h) {
-  const double* w = active.all_weights.data();
-  const size_t n = active.all_weights.size();
-  for (size_t i = 0; i < active.positives; ++i) h.pos[codes[i]] += w[i];
-  for (size_t i = active.positives; i < n; ++i) h.neg[codes[i]] += w[i];
+template <size_t K>
+void AccumulateGroup(const GroupCodes& codes, const ActiveRows& active, GroupScans& h) {
+  if (!active.all_weights.empty()) {
+    const double* w = active.all_weights.data();
+    AccumulateClass<K>(codes, nullptr, w, active.positives, &ColumnScan::pos, h);
+    const GroupCodes negatives = [&] {
+      GroupCodes c = codes;
+      for (size_t k = 0; k < K; ++k) c[k] += active.positives;
+      return c;
+    }();
+    AccumulateClass<K>(negatives, nullptr, w + active.positives,
+                       active.all_weights.size() - active.positives, &ColumnScan::neg, h);
+    return;
+  }
+  AccumulateClass<K>(codes, active.positive_rows.data(), active.positive_weights.data(),
+                     active.positive_rows.size(), &ColumnScan::pos, h);
+  AccumulateClass<K>(codes, active.negative_rows.data(), active.negative_weights.data(),
+                     active.negative_rows.size(), &ColumnScan::neg, h);
 }
 
-// The same for two columns in one walk over the rows: each weight is loaded once for both.
-void AccumulateDensePair(const uint8_t* a, const uint8_t* b, const ActiveRows& active,
-                         ColumnScan& ha, ColumnScan& hb) {
-  const double* w = active.all_weights.data();
-  const size_t n = active.all_weights.size();
-  for (size_t i = 0; i < active.positives; ++i) {
-    ha.pos[a[i]] += w[i];
-    hb.pos[b[i]] += w[i];
-  }
-  for (size_t i = active.positives; i < n; ++i) {
-    ha.neg[a[i]] += w[i];
-    hb.neg[b[i]] += w[i];
+void Accumulate(const GroupCodes& codes, size_t count, const ActiveRows& active, GroupScans& h) {
+  static_assert(kGroup == 4);
+  switch (count) {
+    case 4:
+      return AccumulateGroup<4>(codes, active, h);
+    case 3:
+      return AccumulateGroup<3>(codes, active, h);
+    case 2:
+      return AccumulateGroup<2>(codes, active, h);
+    default:
+      return AccumulateGroup<1>(codes, active, h);
   }
 }
 
@@ -116,12 +128,30 @@ std::pair<size_t, size_t> SplitRange(const ColumnScan& h) {
   return {h.first, h.last};
 }
 
+// RealScore of every split k in [begin, end), as RealScore adds them (the missing branch's term
+// is the same for every k). Its square roots are most of a round; wider vectors take more of
+// them at once, each correctly rounded, so every CPU's clone gives the same scores.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void RealScores(ColumnScan& h,
+                                                                             size_t begin,
+                                                                             size_t end) {
+  const double total_pos = h.left_pos[h.bins - 1], total_neg = h.left_neg[h.bins - 1];
+  const double missing = std::sqrt(h.pos[kMissingCode] * h.neg[kMissingCode]);
+  for (size_t k = begin; k < end; ++k) {
+    const double lp = h.left_pos[k], ln = h.left_neg[k];
+    h.score[k] = std::sqrt(lp * ln) + std::sqrt((total_pos - lp) * (total_neg - ln)) + missing;
+  }
+}
+
 // Scores go to an array first, so that the loop has no branch and vectorises; `best` then keeps
 // the first of equal scores.
 template <double (*Score)(const BranchWeights&)>
 void ScanColumn(ColumnScan& h, uint32_t column, SplitChoice& best) {
   const auto [begin, end] = SplitRange(h);
-  for (size_t k = begin; k < end; ++k) h.score[k] = Score(WeightsAt(h, k));
+  if constexpr (Score == RealScore) {
+    RealScores(h, begin, end);
+  } else {
+    for (size_t k = begin; k < end; ++k) h.score[k] = Score(WeightsAt(h, k));
+  }
   for (size_t k = begin; k < end; ++k) {
     if (h.score[k] < best.score) {
       best = {true, h.score[k], column, static_cast<uint32_t>(k), WeightsAt(h, k)};
@@ -143,31 +173,25 @@ bool Usable(const QuantisedMatrix& matrix, size_t c) {
   return bins >= 2 || (bins == 1 && matrix.has_missing[c]);  // else constant
 }
 
-struct Scratch {
-  ColumnScan a, b;
-};
-
 SplitChoice BestInChunk(const QuantisedMatrix& matrix, const ActiveRows& active, BoostKind kind,
-                        size_t chunk, Scratch& s) {
+                        size_t chunk, GroupScans& scans) {
   SplitChoice best;
-  const bool dense = !active.all_weights.empty();
   const size_t end = std::min(matrix.columns, (chunk + 1) * kChunkColumns);
-  for (size_t c = chunk * kChunkColumns; c < end; ++c) {
-    if (!Usable(matrix, c)) continue;
-    s.a.Clear(matrix.bin_count[c]);
-    if (dense && c + 1 < end && Usable(matrix, c + 1)) {
-      s.b.Clear(matrix.bin_count[c + 1]);
-      AccumulateDensePair(matrix.column(c), matrix.column(c + 1), active, s.a, s.b);
-      Scan(kind, s.a, c, best);
-      Scan(kind, s.b, ++c, best);
-      continue;
+  size_t c = chunk * kChunkColumns;
+  while (c < end) {
+    std::array<size_t, kGroup> columns{};
+    GroupCodes codes{};
+    size_t count = 0;
+    for (; c < end && count < kGroup; ++c) {
+      if (!Usable(matrix, c)) continue;
+      scans[count].Clear(matrix.bin_count[c]);
+      codes[count] = matrix.column(c);
+      columns[count++] = c;
     }
-    if (dense) {
-      AccumulateDense(matrix.column(c), active, s.a);
-    } else {
-      AccumulateSparse(matrix.column(c), active, s.a);
-    }
-    Scan(kind, s.a, c, best);
+    if (count == 0) break;
+    Accumulate(codes, count, active, scans);
+    // In column order, so that of equal scores the lowest column's is kept.
+    for (size_t k = 0; k < count; ++k) Scan(kind, scans[k], columns[k], best);
   }
   return best;
 }
@@ -179,7 +203,7 @@ SplitChoice BestSplit(const QuantisedMatrix& matrix, const ActiveRows& active, B
   const size_t chunks = (matrix.columns + kChunkColumns - 1) / kChunkColumns;
   std::vector<SplitChoice> per_chunk(chunks);
   const int workers = static_cast<int>(std::min<size_t>(static_cast<size_t>(threads), chunks));
-  std::vector<Scratch> scratch(static_cast<size_t>(std::max(workers, 1)));
+  std::vector<GroupScans> scratch(static_cast<size_t>(std::max(workers, 1)));
   ParallelFor(chunks, workers, [&](size_t chunk, int worker) {
     per_chunk[chunk] =
         BestInChunk(matrix, active, kind, chunk, scratch[static_cast<size_t>(worker)]);

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/classifier/masked_colour.h"
 #include "core/classifier/masked_features.h"
 #include "core/classifier/point_binner.h"
 
@@ -64,7 +65,7 @@ class Classifier::Impl {
     const ScaledCloudView view{crop.xyz.data(), crop.HasColour() ? crop.rgb.data() : nullptr,
                                ScaleFactor(crop, model_.preprocessing)};
     binner_.Bin(view, static_cast<uint32_t>(crop.size()));
-    ComputeFeatures(view, binner_.kept());
+    ComputeFeatures(view, static_cast<uint32_t>(crop.size()), binner_.kept());
     Classification result;
     result.score = Score();
     result.label = result.score > 0 ? 1 : 0;
@@ -89,12 +90,14 @@ class Classifier::Impl {
       stumps_.push_back({static_cast<uint32_t>(u * kFeatureCount + s.feature), s.threshold,
                          s.weight * s.left, s.weight * s.right, s.weight * s.missing});
     }
+    for (const FeatureMask m : masks_) model_mask_ |= m;
     binner_ = PointBinner(model_.box, bounds);
     bounds_ = std::move(bounds);
     values_.resize(bounds_.size() * size_t{kFeatureCount});
   }
 
-  void ComputeFeatures(const ScaledCloudView& view, int64_t inside) {
+  void ComputeFeatures(const ScaledCloudView& view, uint32_t count, int64_t inside) {
+    if (view.rgb != nullptr && NeedsConversion(model_mask_)) ConvertColours(view, count);
     for (size_t v = 0; v < bounds_.size(); ++v) {
       double* f = &values_[v * size_t{kFeatureCount}];
       std::fill(f, f + kFeatureCount, kMissing);
@@ -102,6 +105,20 @@ class Classifier::Impl {
       if (points.size() < static_cast<size_t>(model_.min_points)) continue;
       ComputeMaskedFeatures(view, points, inside, bounds_[v], masks_[v], scratch_, f);
     }
+  }
+
+  // A point lies in several voxels: its HSV and Y'CbCr values are worked out once, for the
+  // points of the voxels that read them.
+  void ConvertColours(const ScaledCloudView& view, uint32_t count) {
+    ConvertedColours& colours = scratch_.converted;
+    colours.marked.assign(count, 0);
+    for (size_t v = 0; v < bounds_.size(); ++v) {
+      const std::span<const uint32_t> points = binner_.Points(v);
+      if (NeedsConversion(masks_[v]) && points.size() >= static_cast<size_t>(model_.min_points)) {
+        MarkForConversion(points, colours);
+      }
+    }
+    ConvertMarkedColours(view, model_mask_, colours);
   }
 
   // The training matrix holds float32, so a value is rounded to float before the comparison,
@@ -123,6 +140,7 @@ class Classifier::Impl {
   std::vector<CompiledStump> stumps_;
   std::vector<VoxelBounds> bounds_;  // the used voxels
   std::vector<FeatureMask> masks_;   // per used voxel, the features its stumps read
+  FeatureMask model_mask_ = 0;       // the union of masks_
   PointBinner binner_;
   std::vector<double> values_;  // kFeatureCount per used voxel
   FeatureScratch scratch_;

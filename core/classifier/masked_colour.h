@@ -11,7 +11,19 @@
 
 namespace tessera {
 
-// f13-f30 of `mask` for the points `indices` of a coloured cloud, into f[12..29].
+constexpr int kHsvFirst = 18;    // f19-f24
+constexpr int kYCbCrFirst = 24;  // f25-f30
+
+// Whether `mask` holds an HSV or Y'CbCr feature.
+bool NeedsConversion(FeatureMask mask);
+// Marks the points `indices` in colours.marked, which must be as long as the cloud.
+void MarkForConversion(std::span<const uint32_t> indices, ConvertedColours& colours);
+// Converts the marked points into the colour spaces `mask` needs (the union of the voxels').
+void ConvertMarkedColours(const ScaledCloudView& cloud, FeatureMask mask,
+                          ConvertedColours& colours);
+
+// f13-f30 of `mask` for the points `indices` of a coloured cloud, into f[12..29]; its HSV and
+// Y'CbCr values must have been converted.
 void ComputeMaskedColourFeatures(const ScaledCloudView& cloud, std::span<const uint32_t> indices,
                                  FeatureMask mask, FeatureScratch& scratch, double* f);
 

@@ -32,16 +32,23 @@ struct ScaledCloudView {
 using FeatureMask = uint32_t;
 constexpr FeatureMask FeatureBit(int feature) { return FeatureMask{1} << feature; }
 
+// The HSV and Y'CbCr values of a cloud's points (indexed like the cloud), each point converted
+// once however many voxels hold it, and only the points `marked` (1) by a voxel that needs them.
+struct ConvertedColours {
+  std::vector<uint8_t> marked;
+  std::vector<std::array<double, 3>> hsv, ycbcr;
+};
+
 // Reused between calls so that classifying allocates nothing once the buffers have grown.
 struct FeatureScratch {
+  ConvertedColours converted;
   std::vector<Eigen::Vector3d> points;
   std::vector<double> values;
-  std::vector<std::array<double, 3>> colours;
 };
 
 // Writes the features of `mask` into f[0..29] (the others are left as they are) for the points
 // `indices` of a voxel; there must be at least kMinVoxelPoints of them. `cloud_points` is the N
-// of f2.
+// of f2. The HSV and Y'CbCr features read scratch.converted (ConvertMarkedColours).
 void ComputeMaskedFeatures(const ScaledCloudView& cloud, std::span<const uint32_t> indices,
                            int64_t cloud_points, const VoxelBounds& voxel, FeatureMask mask,
                            FeatureScratch& scratch, double* f);

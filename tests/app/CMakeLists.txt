@@ -1,6 +1,6 @@
 tessera_add_test(tessera_jobs_test
   SOURCES check_frames_test.cc import_job_test.cc render_frame_job_test.cc synth_job_test.cc
-          votes_job_test.cc labels_job_test.cc
+          votes_job_test.cc labels_job_test.cc evaluate_splits_test.cc
   LIBS tessera_jobs SQLite::SQLite3 nlohmann_json::nlohmann_json)
 tessera_add_test(tessera_cli_test
   SOURCES cli_test.cc cli_votes_test.cc cli_labels_test.cc cli_tessellations_test.cc
@@ -36,6 +36,17 @@ add_dependencies(tessera_train_test tessera)
 gtest_discover_tests(tessera_train_test DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS app FIXTURES_REQUIRED tiny_project)
 
+# evaluate --splits on the fixture's tiny.h5, with split lists the tests write.
+add_executable(tessera_evaluate_test cli_evaluate_test.cc cli_runner.cc)
+target_link_libraries(tessera_evaluate_test PRIVATE tessera_jobs tessera_test_support
+                      nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+target_compile_definitions(tessera_evaluate_test PRIVATE
+  TESSERA_TINY_PROJECT_DIR="${TESSERA_TINY_PROJECT_DIR}")
+tessera_target_warnings(tessera_evaluate_test)
+add_dependencies(tessera_evaluate_test tessera)
+gtest_discover_tests(tessera_evaluate_test DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS app FIXTURES_REQUIRED tiny_project)
+
 # The report job on a hand-built experiment and a small dataset file it writes itself.
 tessera_add_test(tessera_report_test
   SOURCES report_job_test.cc
@@ -48,3 +59,10 @@ add_test(NAME sdk_example_classifies_a_pcd_file
                  ${CMAKE_SOURCE_DIR} $<TARGET_FILE:tessera> ${CMAKE_BINARY_DIR}/test_data/sdk)
 set_tests_properties(sdk_example_classifies_a_pcd_file PROPERTIES LABELS app SKIP_RETURN_CODE 77
                      TIMEOUT 300)
+
+# Issue 5's control check on the main job's demo set: random_label inside the binomial 99% band.
+add_test(NAME random_label_lies_in_the_binomial_band_on_the_demo_set
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_random_label_band.sh ${CMAKE_SOURCE_DIR}
+                 $<TARGET_FILE:tessera> ${CMAKE_BINARY_DIR}/test_data/random_label_band)
+set_tests_properties(random_label_lies_in_the_binomial_band_on_the_demo_set PROPERTIES
+                     LABELS "app;slow" TIMEOUT 1200)

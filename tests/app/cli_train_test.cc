@@ -137,11 +137,30 @@ TEST_F(CliTrain, EvaluateStoresAnExperimentWithPredictions) {
                  "--name smoke");
   ASSERT_EQ(run.status, 0) << run.err;
   const json result = json::parse(run.out);
-  EXPECT_GT(result["predictions"].get<int>(), 0);
-  const json& sleeves = result["results"]["attributes"]["long_sleeves"]["cells"];
-  ASSERT_TRUE(sleeves.contains("ours/ycbcr/seq1"));
-  EXPECT_EQ(sleeves["ours/ycbcr/seq1"]["rounds"].size(), 1u);
-  EXPECT_TRUE(result["results"]["hog_available"].get<bool>());
+  // Every cell of the grid is there with its one round, which either has a result or says why
+  // not (on 3 subjects a split may well leave one class out of the training side); the stored
+  // predictions are the test frames of the rounds with a result.
+  const json& results = result["results"];
+  EXPECT_TRUE(results["hog_available"].get<bool>());
+  int64_t frames = 0;
+  for (const char* attribute : {"long_sleeves", "random_label"}) {
+    const json& cells = results["attributes"][attribute]["cells"];
+    EXPECT_EQ(cells.size(), results["cells"].size());
+    for (const json& c : results["cells"]) {
+      const json& rounds = cells[c["key"].get<std::string>()]["rounds"];
+      ASSERT_EQ(rounds.size(), 1u) << c["key"];
+      if (rounds[0].contains("skipped")) {
+        EXPECT_TRUE(rounds[0]["skipped"] == "one_class_in_training" ||
+                    rounds[0]["skipped"] == "no_test_samples")
+            << rounds[0];
+        continue;
+      }
+      const json& f = rounds[0]["frames"];
+      frames += f["tp"].get<int64_t>() + f["tn"].get<int64_t>() + f["fp"].get<int64_t>() +
+                f["fn"].get<int64_t>();
+    }
+  }
+  EXPECT_EQ(result["predictions"].get<int64_t>(), frames);
   // A second run of the same name is refused and leaves the project as it is.
   const std::string after = ReadFileBytes(project_);
   EXPECT_NE(after, before);

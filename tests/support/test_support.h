@@ -1,7 +1,11 @@
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <string>
+
+#include "core/util/error.h"
 
 namespace tessera::testing {
 
@@ -31,6 +35,20 @@ std::filesystem::path TesseraBinDir();
 // Reads a whole file as bytes (for byte-for-byte comparisons).
 std::string ReadFileBytes(const std::filesystem::path& path);
 void WriteFileBytes(const std::filesystem::path& path, const std::string& bytes);
+
+// Expects f() to throw an InputError whose `where: what` starts with the file (`file:N: what`
+// when it is about one line, as every reader's error is) and holds `part`.
+template <typename F>
+void ExpectErrorNamingFile(F&& f, const std::filesystem::path& file, const std::string& part) {
+  try {
+    f();
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    const std::string message = e.where() + ": " + e.what();
+    EXPECT_EQ(message.rfind(file.string(), 0), 0u) << message;
+    EXPECT_NE(message.find(part), std::string::npos) << message;
+  }
+}
 
 }  // namespace tessera::testing
 

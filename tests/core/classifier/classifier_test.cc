@@ -10,6 +10,7 @@
 #include <numbers>
 #include <random>
 
+#include "core/classifier/masked_colour.h"
 #include "core/classifier/masked_features.h"
 #include "core/classifier/voxel_lookup.h"
 #include "core/features/preprocess.h"
@@ -275,6 +276,15 @@ TEST(Classifier, IsMovable) {
   EXPECT_EQ(b.model().stumps.size(), 20u);
 }
 
+// What the classifier does before a voxel's features: the colours of its points converted once.
+void ConvertFor(const ScaledCloudView& view, size_t cloud_size, std::span<const uint32_t> points,
+                FeatureMask mask, FeatureScratch& scratch) {
+  if (view.rgb == nullptr) return;
+  scratch.converted.marked.assign(cloud_size, 0);
+  MarkForConversion(points, scratch.converted);
+  ConvertMarkedColours(view, mask, scratch.converted);
+}
+
 bool SameBits(double a, double b) {
   return (std::isnan(a) && std::isnan(b)) ||
          std::bit_cast<uint64_t>(a) == std::bit_cast<uint64_t>(b);
@@ -301,6 +311,7 @@ TEST(MaskedFeatures, EqualComputeFeaturesOfPointsBitForBit) {
         const FeatureMask mask = feature < 0 ? ~FeatureMask{0} : FeatureBit(feature);
         double f[kFeatureCount];
         std::fill(f, f + kFeatureCount, std::numeric_limits<double>::quiet_NaN());
+        ConvertFor(view, cloud.size(), points, mask, scratch);
         ComputeMaskedFeatures(view, points, n, set.voxels[v], mask, scratch, f);
         for (int k = 0; k < kFeatureCount; ++k) {
           if (!(mask & FeatureBit(k))) continue;
@@ -351,6 +362,7 @@ TEST(MaskedFeatures, ColourConversionsEqualTheReferenceOnAwkwardColours) {
     const ScaledCloudView view{cloud.xyz.data(), cloud.rgb.data(), 1.0};
     FeatureScratch scratch;
     double f[kFeatureCount];
+    ConvertFor(view, cloud.size(), points, ~FeatureMask{0}, scratch);
     ComputeMaskedFeatures(view, points, 8, voxel, ~FeatureMask{0}, scratch, f);
     for (size_t k = 12; k < 30; ++k) {
       ASSERT_TRUE(SameBits(f[k], expected[k]))

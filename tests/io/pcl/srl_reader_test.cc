@@ -12,6 +12,7 @@ namespace tessera {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::ExpectErrorNamingFile;
 using testing::TempDir;
 using testing::WriteText;
 
@@ -125,30 +126,16 @@ TEST(IndexSrl, PersonFoldersDirectlyInTheFolderWork) {
   EXPECT_EQ(index.warnings.size(), 2u);  // no pose, no groundtruth
 }
 
-template <typename F>
-// The error names the file first (`file:N: what` when it is about one line, as every reader's
-// error is) and holds `line`.
-void ExpectLineError(F&& f, const fs::path& file, const std::string& line) {
-  try {
-    f();
-    ADD_FAILURE() << "no error";
-  } catch (const InputError& e) {
-    const std::string message = e.where() + ": " + e.what();
-    EXPECT_EQ(message.rfind(file.string(), 0), 0u) << message;
-    EXPECT_NE(message.find(line), std::string::npos) << message;
-  }
-}
-
 TEST(IndexSrl, MalformedPoseIsRefusedWithItsLine) {
   TempDir dir;
   WriteSrlFolder(dir.path());
   const fs::path pose = dir / "kinect2/clouds/person_002/person_002_1_3_pose.txt";
   WriteText(pose, "position_x 1\nposition_y 2\nvelocity_x fast\n");
-  ExpectLineError([&] { IndexSrl(dir.path(), {}); }, pose, ":3: 'fast' is not a number");
+  ExpectErrorNamingFile([&] { IndexSrl(dir.path(), {}); }, pose, ":3: 'fast' is not a number");
   WriteText(pose, "position_x 1\nposition_y 2\n");
-  ExpectLineError([&] { IndexSrl(dir.path(), {}); }, pose, "2 of the 6");
+  ExpectErrorNamingFile([&] { IndexSrl(dir.path(), {}); }, pose, "2 of the 6");
   WriteText(pose, "position_x 1\nspeed 2\n");
-  ExpectLineError([&] { IndexSrl(dir.path(), {}); }, pose, ":2:");
+  ExpectErrorNamingFile([&] { IndexSrl(dir.path(), {}); }, pose, ":2:");
 }
 
 TEST(IndexSrl, MalformedGroundtruthIsRefusedWithItsLine) {
@@ -156,13 +143,13 @@ TEST(IndexSrl, MalformedGroundtruthIsRefusedWithItsLine) {
   WriteSrlFolder(dir.path());
   WriteText(dir / "groundtruth.txt",
             "# header\n1 male 29 0 0 0 0 0 0 0 0 1\n2 robot 1 0 0 0 0 0 0 0 0 1\n");
-  ExpectLineError([&] { IndexSrl(dir.path(), {}); }, dir / "groundtruth.txt", ":3: gender");
+  ExpectErrorNamingFile([&] { IndexSrl(dir.path(), {}); }, dir / "groundtruth.txt", ":3: gender");
   WriteText(dir / "groundtruth.txt", "1 male 29 0 0 0 0 0 0 0 0\n");
-  ExpectLineError([&] { IndexSrl(dir.path(), {}); }, dir / "groundtruth.txt", ":1: has 11");
+  ExpectErrorNamingFile([&] { IndexSrl(dir.path(), {}); }, dir / "groundtruth.txt", ":1: has 11");
   WriteText(dir / "groundtruth.txt", "1 male 29 0 0 2 0 0 0 0 0 1\n");
-  ExpectLineError([&] { IndexSrl(dir.path(), {}); }, dir / "groundtruth.txt", "jacket");
+  ExpectErrorNamingFile([&] { IndexSrl(dir.path(), {}); }, dir / "groundtruth.txt", "jacket");
   WriteText(dir / "groundtruth.txt", "1 male 29 0 0 0 0 0 0 0 0 1\n1 male 29 0 0 0 0 0 0 0 0 1\n");
-  ExpectLineError([&] { IndexSrl(dir.path(), {}); }, dir / "groundtruth.txt", "twice");
+  ExpectErrorNamingFile([&] { IndexSrl(dir.path(), {}); }, dir / "groundtruth.txt", "twice");
 }
 
 TEST(IndexSrl, MalformedSplitListIsRefusedWithItsLine) {
@@ -170,8 +157,8 @@ TEST(IndexSrl, MalformedSplitListIsRefusedWithItsLine) {
   WriteSrlFolder(dir.path());
   WriteText(dir / "long_hair_fold2000_train.txt",
             std::string(kSplit) + "/x/person_001_1_0_cloud.pcd 2\n");
-  ExpectLineError([&] { IndexSrl(dir.path(), {}); }, dir / "long_hair_fold2000_train.txt",
-                  ":5: label");
+  ExpectErrorNamingFile([&] { IndexSrl(dir.path(), {}); }, dir / "long_hair_fold2000_train.txt",
+                        ":5: label");
 }
 
 TEST(IndexSrl, FolderWithoutCropsIsRefused) {

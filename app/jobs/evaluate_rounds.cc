@@ -1,0 +1,262 @@
+#include "app/jobs/evaluate_rounds.h"
+
+#include <algorithm>
+#include <map>
+
+#include "core/features/voxel_features.h"
+#include "core/synth/random.h"
+#include "core/util/error.h"
+
+namespace tessera {
+namespace {
+
+// The seed of one part of an attribute's round: it follows the attribute's name, not its place
+// among the attributes evaluated.
+uint64_t PartSeed(uint64_t base, int round, const std::string& attribute, Subset subset,
+                  uint64_t purpose) {
+  return ProtocolSeed(base, {static_cast<uint64_t>(round), synth::Fnv1a(attribute),
+                             static_cast<uint64_t>(subset), purpose});
+}
+
+double AccuracyOf(const std::vector<double>& scores, const std::vector<uint32_t>& rows,
+                  const std::vector<int8_t>& labels) {
+  BinaryCounts counts;
+  for (size_t k = 0; k < rows.size(); ++k) counts.Add(labels[rows[k]], scores[k] > 0.0 ? 1 : 0);
+  return counts.Accuracy();
+}
+
+bool HasBothClasses(const std::vector<uint32_t>& rows, const std::vector<int8_t>& labels) {
+  bool seen[2] = {false, false};
+  for (uint32_t row : rows) {
+    const int8_t label = labels[row];
+    if (label == 0 || label == 1) seen[label == 1 ? 1 : 0] = true;
+  }
+  return seen[0] && seen[1];
+}
+
+std::vector<uint32_t> Labelled(const std::vector<uint32_t>& rows, const std::vector<int8_t>& labels,
+                               const auto& keep) {
+  std::vector<uint32_t> out;
+  for (uint32_t row : rows) {
+    const int8_t label = labels[row];
+    if ((label == 0 || label == 1) && keep(row)) out.push_back(row);
+  }
+  return out;
+}
+
+CellRound SkippedRound(const EvalRound& round, const char* reason) {
+  CellRound r;
+  r.round = round.round;
+  r.split = round.split;
+  r.skipped = reason;
+  return r;
+}
+
+}  // namespace
+
+std::vector<EvalRound> RandomRounds(const EvaluateOptions& options, const TrainingData& data,
+                                    const std::vector<uint32_t>& rows, const AttributeRun& run) {
+  const std::vector<EvalSample>& samples = data.eval_samples();
+  const std::vector<int> subject_labels = SubjectLabels(samples, *run.labels, data.subject_count());
+  std::vector<EvalRound> rounds;
+  for (int r = 0; r < options.protocol.rounds; ++r) {
+    const std::vector<bool> train_subject = SplitSubjects(
+        subject_labels, ProtocolSeed(options.protocol.seed,
+                                     {static_cast<uint64_t>(r), synth::Fnv1a(run.attribute)}));
+    EvalRound round;
+    round.round = r;
+    round.labels = run.labels;
+    for (uint32_t row : rows) {
+      (train_subject[static_cast<size_t>(samples[row].subject)] ? round.train : round.test)
+          .push_back(row);
+    }
+    rounds.push_back(std::move(round));
+  }
+  return rounds;
+}
+
+std::vector<EvalRound> ListedRounds(const std::vector<SplitRound>& splits,
+                                    const std::string& attribute) {
+  std::vector<EvalRound> rounds;
+  for (const SplitRound& s : splits) {
+    if (s.attribute != attribute) continue;
+    EvalRound round;
+    round.round = s.round;
+    round.split = s.key;
+    round.subset = s.subset;
+    round.listed = true;
+    round.train = s.train;
+    round.test = s.test;
+    round.labels = &s.labels;
+    rounds.push_back(std::move(round));
+  }
+  return rounds;
+}
+
+std::vector<Evaluation::Training> Evaluation::TrainingsOf(const std::vector<EvalCell>& cells) {
+  std::vector<Training> trainings;
+  for (const EvalCell& cell : cells) {
+    const Subset subset = TrainingSubset(cell.subset);
+    auto it = std::find_if(trainings.begin(), trainings.end(), [&](const Training& t) {
+      return t.method == cell.method && t.features == cell.features && t.subset == subset;
+    });
+    if (it == trainings.end()) {
+      trainings.push_back({cell.method, cell.features, subset, {}});
+      it = trainings.end() - 1;
+    }
+    it->cells.push_back(cell);
+  }
+  return trainings;
+}
+
+void Evaluation::Run(const std::vector<EvalCell>& cells, std::vector<AttributeRun>& runs,
+                     const std::vector<std::vector<EvalRound>>& rounds,
+                     const std::vector<uint32_t>& hog_rows,
+                     std::vector<PredictionRow>& predictions) {
+  const std::vector<Training> trainings = TrainingsOf(cells);
+  for (const Training& t : trainings) {
+    if (t.method == "ours") data_.Matrix(FeatureSetNamed(t.features).scaled, progress_, stop_);
+  }
+  if (std::any_of(trainings.begin(), trainings.end(),
+                  [](const Training& t) { return t.method == "hog"; })) {
+    hog_ = ComputeHogTable(data_.dataset(), hog_rows, progress_, stop_);
+  }
+  auto applies = [](const EvalRound& round, const Training& training) {
+    return !round.subset || *round.subset == training.subset;
+  };
+  int64_t total = 0, done = 0;
+  for (const std::vector<EvalRound>& list : rounds) {
+    for (const EvalRound& round : list) {
+      total += std::count_if(trainings.begin(), trainings.end(),
+                             [&](const Training& t) { return applies(round, t); });
+    }
+  }
+  for (size_t i = 0; i < runs.size(); ++i) {
+    for (const EvalRound& round : rounds[i]) {
+      for (const Training& training : trainings) {
+        if (!applies(round, training)) continue;
+        progress_.Report("evaluating", done++, total);
+        ThrowIfStopped(stop_);
+        RunTraining(runs[i], round, training, predictions);
+      }
+    }
+  }
+  progress_.Report("evaluating", total, total);
+}
+
+std::vector<uint32_t> Evaluation::TrainRows(const EvalRound& round, const Training& training,
+                                            uint64_t seed) const {
+  if (round.listed) return round.train;
+  const std::vector<EvalSample>& samples = data_.eval_samples();
+  const std::vector<uint32_t> train = Labelled(round.train, *round.labels, [&](uint32_t row) {
+    return InTrainingSubset(training.subset, samples[row]);
+  });
+  return BalanceByUndersampling(train, *round.labels, seed);
+}
+
+std::vector<uint32_t> Evaluation::TestRows(const EvalRound& round, const EvalCell& cell) const {
+  const std::vector<EvalSample>& samples = data_.eval_samples();
+  const double far = options_.protocol.far_distance;
+  if (round.listed) {  // the listed samples; of them, the far cell takes the far frames
+    if (cell.subset != Subset::kFar) return round.test;
+    return Labelled(round.test, *round.labels,
+                    [&](uint32_t row) { return samples[row].distance > far; });
+  }
+  return Labelled(round.test, *round.labels,
+                  [&](uint32_t row) { return InTestSubset(cell.subset, samples[row], far); });
+}
+
+void Evaluation::RunTraining(AttributeRun& run, const EvalRound& round, const Training& training,
+                             std::vector<PredictionRow>& predictions) {
+  const std::vector<int8_t>& labels = *round.labels;
+  const uint64_t seed =
+      PartSeed(options_.protocol.seed, round.round, run.attribute, training.subset, 1);
+  const std::vector<uint32_t> train = TrainRows(round, training, seed);
+  auto skip = [&](const char* reason) {
+    for (const EvalCell& cell : training.cells) {
+      run.rounds[cell.Key()].push_back(SkippedRound(round, reason));
+    }
+  };
+  if (training.method == "hog" && !hog_.available) return skip(kSkipHogNotApplicable);
+  if (!HasBothClasses(train, labels)) return skip(kSkipOneClassInTraining);
+  const Scorer scorer = TrainScorer(run, training, train, labels, seed);
+  const std::vector<double> train_scores = scorer(train);
+  for (const EvalCell& cell : training.cells) {
+    ++run.models[cell.Key()];
+    const std::vector<uint32_t> test = TestRows(round, cell);
+    CheckDisjointSubjects(data_.eval_samples(), train, test);
+    if (test.empty()) {
+      run.rounds[cell.Key()].push_back(SkippedRound(round, kSkipNoTestSamples));
+      continue;
+    }
+    const std::vector<double> scores = scorer(test);
+    CellRound result;
+    result.round = round.round;
+    result.split = round.split;
+    result.train_samples = static_cast<int64_t>(train.size());
+    result.train_accuracy = AccuracyOf(train_scores, train, labels);
+    Score(run, cell, round, test, scores, result, predictions);
+    run.rounds[cell.Key()].push_back(result);
+  }
+}
+
+Evaluation::Scorer Evaluation::TrainScorer(AttributeRun& run, const Training& training,
+                                           const std::vector<uint32_t>& train,
+                                           const std::vector<int8_t>& labels, uint64_t seed) {
+  if (training.method == "hog") {
+    const HogSvm svm = TrainHogOnRows(hog_, data_.eval_samples(), train, labels, seed);
+    return [this, svm](const std::vector<uint32_t>& rows) { return ScoreHog(hog_, svm, rows); };
+  }
+  const FeatureSetInfo& features = FeatureSetNamed(training.features);
+  const FeatureCache& matrix = data_.Matrix(features.scaled, progress_, stop_);
+  const TrainedBoost trained =
+      TrainOnRows(matrix, data_.set(), features, train, LabelsOf(train, labels), options_.learner);
+  for (const EvalCell& cell : training.cells) {
+    auto& usage = run.usage[cell.Key()];
+    for (const Stump& s : trained.model.stumps) {
+      ++usage[FeatureTable()[s.column % kFeatureCount].name];
+    }
+  }
+  return [&matrix, model = trained.model](const std::vector<uint32_t>& rows) {
+    return ScoreRows(model, matrix, rows);
+  };
+}
+
+void Evaluation::Score(AttributeRun& run, const EvalCell& cell, const EvalRound& round,
+                       const std::vector<uint32_t>& test, const std::vector<double>& scores,
+                       CellRound& result, std::vector<PredictionRow>& predictions) const {
+  const std::vector<int8_t>& labels = *round.labels;
+  const std::vector<EvalSample>& samples = data_.eval_samples();
+  const DatasetContents& contents = data_.dataset().contents();
+  std::map<uint32_t, double> score_of;
+  for (size_t k = 0; k < test.size(); ++k) {
+    const uint32_t row = test[k];
+    const int predicted = scores[k] > 0.0 ? 1 : 0;
+    result.frames.Add(labels[row], predicted);
+    score_of[row] = scores[k];
+    PredictionRow p;
+    p.cell = cell.Key();
+    p.run = round.round;
+    p.sample = row;
+    p.attribute = run.attribute;
+    p.person_code = contents.samples[row].person;
+    p.detection_id = contents.samples[row].detection_id;
+    p.label = labels[row];
+    p.predicted = predicted;
+    p.score = scores[k];
+    predictions.push_back(std::move(p));
+  }
+  result.persons = PersonMajorityCounts(samples, test, labels, scores);
+  // The listed test set is balanced already; the far cell's share of it is balanced again.
+  const std::vector<uint32_t> balanced =
+      round.listed && cell.subset != Subset::kFar
+          ? test
+          : BalanceByUndersampling(
+                test, labels,
+                PartSeed(options_.protocol.seed, round.round, run.attribute, cell.subset, 2));
+  for (uint32_t row : balanced) result.balanced.Add(labels[row], score_of[row] > 0.0 ? 1 : 0);
+  result.accuracy = result.balanced.Accuracy();
+  AddDistances(run.distance_bins[cell.Key()], samples, test, scores, labels);
+}
+
+}  // namespace tessera

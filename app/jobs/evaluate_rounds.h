@@ -1,0 +1,83 @@
+#pragma once
+
+// Private to the evaluate job: the rounds of an attribute and the models each round trains and
+// scores, cell by cell (docs/evaluation.md, The protocol).
+
+#include <functional>
+#include <optional>
+#include <stop_token>
+#include <string>
+#include <vector>
+
+#include "app/jobs/evaluate_hog.h"
+#include "app/jobs/evaluate_results.h"
+#include "io/db/project_database.h"
+
+namespace tessera {
+
+// The rows of one round of one attribute.
+struct EvalRound {
+  int round = 0;
+  std::string split;             // --splits: the key of the pair of lists
+  std::optional<Subset> subset;  // --splits: the training subset of the pair; else every subset
+  // --splits: `train` and `test` are the listed samples, used as they are (no subset filter, no
+  // balancing but of the far cell's test frames). Else the two sides of the subject split.
+  bool listed = false;
+  std::vector<uint32_t> train, test;
+  const std::vector<int8_t>* labels = nullptr;  // the dataset's, or the lists'
+};
+
+// Random sub-sampling by subject (Sec. V): `rounds` splits of `rows`, by the protocol's seeds.
+std::vector<EvalRound> RandomRounds(const EvaluateOptions& options, const TrainingData& data,
+                                    const std::vector<uint32_t>& rows, const AttributeRun& run);
+
+// The rounds of one attribute's pairs of lists.
+std::vector<EvalRound> ListedRounds(const std::vector<SplitRound>& splits,
+                                    const std::string& attribute);
+
+// Trains and scores every cell of every round; results go to the runs, test frames to
+// `predictions`.
+class Evaluation {
+ public:
+  Evaluation(const EvaluateOptions& options, TrainingData& data, ProgressSink& progress,
+             const std::stop_token& stop)
+      : options_(options), data_(data), progress_(progress), stop_(stop) {}
+
+  // `rounds[i]` are the rounds of `runs[i]`; `hog_rows` the rows HOG descriptors are needed for.
+  void Run(const std::vector<EvalCell>& cells, std::vector<AttributeRun>& runs,
+           const std::vector<std::vector<EvalRound>>& rounds, const std::vector<uint32_t>& hog_rows,
+           std::vector<PredictionRow>& predictions);
+
+  bool hog_available() const { return hog_.available; }
+
+ private:
+  // A model to train per attribute and round, and the cells its test side is scored for.
+  struct Training {
+    std::string method;
+    std::string features;
+    Subset subset;
+    std::vector<EvalCell> cells;
+  };
+  using Scorer = std::function<std::vector<double>(const std::vector<uint32_t>&)>;
+
+  static std::vector<Training> TrainingsOf(const std::vector<EvalCell>& cells);
+  void RunTraining(AttributeRun& run, const EvalRound& round, const Training& training,
+                   std::vector<PredictionRow>& predictions);
+  std::vector<uint32_t> TrainRows(const EvalRound& round, const Training& training,
+                                  uint64_t seed) const;
+  std::vector<uint32_t> TestRows(const EvalRound& round, const EvalCell& cell) const;
+  Scorer TrainScorer(AttributeRun& run, const Training& training,
+                     const std::vector<uint32_t>& train, const std::vector<int8_t>& labels,
+                     uint64_t seed);
+  void Score(AttributeRun& run, const EvalCell& cell, const EvalRound& round,
+             const std::vector<uint32_t>& test, const std::vector<double>& scores,
+             CellRound& result, std::vector<PredictionRow>& predictions) const;
+
+  const EvaluateOptions& options_;
+  TrainingData& data_;
+  ProgressSink& progress_;
+  const std::stop_token& stop_;
+  HogTable hog_;
+};
+
+}  // namespace tessera
