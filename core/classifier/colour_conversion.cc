@@ -41,7 +41,7 @@ TESSERA_INLINE void Store(const Doubles& a, const Doubles& b, const Doubles& c, 
   for (size_t k = 0; k < count && k < kLanes; ++k) out[k] = {a[k], b[k], c[k]};
 }
 
-TESSERA_INLINE Doubles ToDoubles(const Ints& v) { return __builtin_convertvector(v, Doubles); }
+TESSERA_INLINE Doubles AsDoubles(const Ints& v) { return __builtin_convertvector(v, Doubles); }
 TESSERA_INLINE Wide ToWide(const Ints& mask) { return __builtin_convertvector(mask, Wide); }
 TESSERA_INLINE Ints Max(const Ints& a, const Ints& b) { return a > b ? a : b; }
 TESSERA_INLINE Ints Min(const Ints& a, const Ints& b) { return a < b ? a : b; }
@@ -54,18 +54,18 @@ TESSERA_INLINE void HsvBlock(const Channels& c, size_t count, std::array<double,
   const Ints max = Max(Max(c.r, c.g), c.b), delta = max - Min(Min(c.r, c.g), c.b);
   const Ints red = max == c.r, green = ~red & (max == c.g);  // -1 or 0 per lane
   const Ints numerator = red ? 60 * (c.g - c.b) : green ? c.b - c.r : c.r - c.g;
-  const Doubles q = ToDoubles(numerator) / ToDoubles(delta > 0 ? delta : one);
-  const Doubles s = ToDoubles(delta) / ToDoubles(max > 0 ? max : one);
+  const Doubles q = AsDoubles(numerator) / AsDoubles(delta > 0 ? delta : one);
+  const Doubles s = AsDoubles(delta) / AsDoubles(max > 0 ? max : one);
   // q is never −0, so adding 0 leaves it as it is.
   const Doubles red_hue = q + (q < 0 ? Doubles{} + 360.0 : Doubles{});
-  const Doubles other_hue = 60 * (q + ToDoubles(green ? one + one : one * 4));
+  const Doubles other_hue = 60 * (q + AsDoubles(green ? one + one : one * 4));
   const Doubles hue = ToWide(red) ? red_hue : other_hue;
   const Doubles h = ToWide(delta > 0) ? hue : Doubles{};
-  Store(h, s, ToDoubles(max) / 255.0, count, out);
+  Store(h, s, AsDoubles(max) / 255.0, count, out);
 }
 
 TESSERA_INLINE void YCbCrBlock(const Channels& c, size_t count, std::array<double, 3>* out) {
-  const Doubles r = ToDoubles(c.r), g = ToDoubles(c.g), b = ToDoubles(c.b);
+  const Doubles r = AsDoubles(c.r), g = AsDoubles(c.g), b = AsDoubles(c.b);
   const Doubles y = 0.299 * r + 0.587 * g + 0.114 * b;
   Store(y, 128 + (b - y) / 1.772, 128 + (r - y) / 1.402, count, out);
 }

@@ -1,11 +1,11 @@
 #include "core/classifier/masked_features.h"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "core/classifier/masked_colour.h"
+#include "core/features/voxel_features_detail.h"
 
 // Equality with ComputeFeaturesOfPoints rests on doing the same IEEE operations in the same
 // order: coordinates centred on the voxel in double, sums in point order, the same Eigen
@@ -80,15 +80,7 @@ void ShapeFeatures(Points points, const Eigen::Vector3d& mean, FeatureMask mask,
   if (!eigen) return;
   Eigen::Matrix3d scatter;
   scatter << s00, s01, s02, s01, s11, s12, s02, s12, s22;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(scatter, Eigen::EigenvaluesOnly);
-  const double l3 = std::max(solver.eigenvalues()(0), 0.0);
-  const double l2 = solver.eigenvalues()(1);
-  const double l1 = solver.eigenvalues()(2);
-  const double sum = l1 + l2 + l3;
-  f[2] = Ratio(3 * l3, sum);
-  f[3] = Ratio(2 * (l2 - l3), sum);
-  f[4] = Ratio(l1 - l2, sum);
-  f[8] = l3 / n;
+  detail::EigenFeatures(scatter, n, f);
 }
 
 double MeanDeviationFromMedian(Points points, std::vector<double>& buffer) {

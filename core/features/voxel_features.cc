@@ -63,21 +63,9 @@ void ShapeFeatures(const std::vector<Eigen::Vector3d>& points, FeatureVector& f)
     sum_sq += sq;
     sum_fourth += sq * sq;
   }
-  // Ascending eigenvalues of the symmetric scatter matrix: lambda3 <= lambda2 <= lambda1. The
-  // ratios f3-f5 are the same for the covariance (scatter / (n - 1)).
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(scatter, Eigen::EigenvaluesOnly);
-  const double l3 = std::max(solver.eigenvalues()(0), 0.0);  // rounding can make it -1e-20
-  const double l2 = solver.eigenvalues()(1);
-  const double l1 = solver.eigenvalues()(2);
-  const double sum = l1 + l2 + l3;
-  f[2] = Ratio(3 * l3, sum);
-  f[3] = Ratio(2 * (l2 - l3), sum);
-  f[4] = Ratio(l1 - l2, sum);
+  detail::EigenFeatures(scatter, n, f.data());
   f[5] = std::sqrt(sum_sq / (n - 1));
   f[6] = Ratio(sum_fourth, f[5]);  // as printed: sum of ||x - mean||^4 over f6, no 1/n
-  // The least-squares plane passes through the centroid with the normal of the smallest
-  // eigenvalue, so its squared residuals sum to lambda3 exactly.
-  f[8] = l3 / n;
 }
 
 // The median of the centred coordinates from the voxel's coordinates in ascending order: centring
@@ -237,6 +225,22 @@ std::vector<uint32_t> PointsInVoxel(const PointCloud& cloud, const VoxelBounds& 
 }
 
 namespace detail {
+
+void EigenFeatures(const Eigen::Matrix3d& scatter, double n, double* f) {
+  // Ascending eigenvalues of the symmetric scatter matrix: lambda3 <= lambda2 <= lambda1. The
+  // ratios f3-f5 are the same for the covariance (scatter / (n - 1)).
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(scatter, Eigen::EigenvaluesOnly);
+  const double l3 = std::max(solver.eigenvalues()(0), 0.0);  // rounding can make it -1e-20
+  const double l2 = solver.eigenvalues()(1);
+  const double l1 = solver.eigenvalues()(2);
+  const double sum = l1 + l2 + l3;
+  f[2] = Ratio(3 * l3, sum);
+  f[3] = Ratio(2 * (l2 - l3), sum);
+  f[4] = Ratio(l1 - l2, sum);
+  // The least-squares plane passes through the centroid with the normal of the smallest
+  // eigenvalue, so its squared residuals sum to lambda3 exactly.
+  f[8] = l3 / n;
+}
 
 Colour ConvertColour(const uint8_t* rgb) {
   const double r = rgb[0], g = rgb[1], b = rgb[2];

@@ -1,9 +1,10 @@
 #pragma once
 
-// Internal to core/features: what ComputeFeatureRow shares with ComputeFeaturesOfPoints, so that a
-// row computes every voxel with the very same arithmetic (bit-identical values) while converting
-// the colours once per cloud instead of once per voxel, taking the medians from presorted
-// coordinates instead of selecting them per voxel, and reusing its buffers.
+// Internal to core (core/features and the classifier): what ComputeFeatureRow shares with
+// ComputeFeaturesOfPoints, so that a row computes every voxel with the very same arithmetic
+// (bit-identical values) while converting the colours once per cloud instead of once per voxel,
+// taking the medians from presorted coordinates instead of selecting them per voxel, and reusing
+// its buffers.
 
 #include <Eigen/Core>
 #include <array>
@@ -35,6 +36,11 @@ struct VoxelScratch {
   std::vector<double> values;           // one coordinate, for a median
   std::vector<Colour> colours;
 };
+
+// f3-f5 and f9 from a voxel's scatter matrix Σ (x − x̄)(x − x̄)ᵀ of n points, into f[2..4] and
+// f[8]; the classifier's masked features (core/classifier) call it too, so both give the same
+// doubles.
+void EigenFeatures(const Eigen::Matrix3d& scatter, double n, double* f);
 
 // ComputeFeaturesOfPoints.
 void FeaturesOfPoints(const PointCloud& cloud, const VoxelPoints& points, int64_t cloud_points,
