@@ -2,15 +2,19 @@
 target_sources(tessera_core PRIVATE
   attribute_model.cc
   classifier.cc
-  colour_conversion.cc
-  masked_colour.cc
-  masked_features.cc
+  colour_codes.cc
+  model_features.cc
   model_from_json.cc
   point_binner.cc
+  set_sums.cc
   voxel_lookup.cc
 )
 target_link_libraries(tessera_core PRIVATE nlohmann_json::nlohmann_json)
-# Its vector code must round as the scalar reference does: no fused multiply-adds. Its vector
-# helpers are always inlined into each CPU's clone, so no vector crosses a call (-Wpsabi).
-set_source_files_properties(colour_conversion.cc TARGET_DIRECTORY tessera_core PROPERTIES
-  COMPILE_OPTIONS "-ffp-contract=off;-Wno-psabi")
+# The vector helpers are always inlined into each CPU's clone, so no vector crosses a call
+# (-Wpsabi).
+set_source_files_properties(colour_codes.cc TARGET_DIRECTORY tessera_core PROPERTIES
+  COMPILE_OPTIONS "-Wno-psabi")
+# Its sums are of integers small enough to be exact in any order (set_sums.cc), which lets the
+# compiler add them several lanes at once.
+set_source_files_properties(set_sums.cc TARGET_DIRECTORY tessera_core PROPERTIES
+  COMPILE_OPTIONS "-O3;-fassociative-math;-fno-signed-zeros;-fno-trapping-math")

@@ -5,20 +5,13 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/classifier/masked_colour.h"
-#include "core/classifier/masked_features.h"
-#include "core/classifier/point_binner.h"
+#include "core/classifier/model_features.h"
 
-// Classify does what Preprocess + ComputeFeaturesOfPoints + BoostScore do on the training side,
-// without their copies and without the features no stump reads: one pass finds the z scaling
-// factor, one pass crops (in the same float comparisons as CropToBox, on z scaled on the fly)
-// and puts each point in the used voxels that hold it (point_binner.h), then each used voxel
-// computes just its stumps' features on its points (masked_features.h).
+// Classify does what Preprocess + ComputeFeaturesOfPoints + BoostScore do on the training side:
+// the features its stumps read (model_features.h), then the stumps.
 
 namespace tessera {
 namespace {
-
-constexpr double kMissing = std::numeric_limits<double>::quiet_NaN();
 
 struct CompiledStump {
   uint32_t slot;  // into the feature values: voxel * 30 + feature
@@ -64,8 +57,7 @@ class Classifier::Impl {
     }
     const ScaledCloudView view{crop.xyz.data(), crop.HasColour() ? crop.rgb.data() : nullptr,
                                ScaleFactor(crop, model_.preprocessing)};
-    binner_.Bin(view, static_cast<uint32_t>(crop.size()));
-    ComputeFeatures(view, static_cast<uint32_t>(crop.size()), binner_.kept());
+    features_.Compute(view, static_cast<uint32_t>(crop.size()), values_);
     Classification result;
     result.score = Score();
     result.label = result.score > 0 ? 1 : 0;
@@ -79,46 +71,20 @@ class Classifier::Impl {
   void CompileStumps() {
     std::vector<int> used(model_.voxels.size(), -1);
     std::vector<VoxelBounds> bounds;
+    std::vector<FeatureMask> masks;
     for (const ModelStump& s : model_.stumps) {
       auto& u = used[static_cast<size_t>(s.voxel)];
       if (u < 0) {
         u = static_cast<int>(bounds.size());
         bounds.push_back(model_.voxels[static_cast<size_t>(s.voxel)].bounds);
-        masks_.push_back(0);
+        masks.push_back(0);
       }
-      masks_[static_cast<size_t>(u)] |= FeatureBit(s.feature);
+      masks[static_cast<size_t>(u)] |= FeatureBit(s.feature);
       stumps_.push_back({static_cast<uint32_t>(u * kFeatureCount + s.feature), s.threshold,
                          s.weight * s.left, s.weight * s.right, s.weight * s.missing});
     }
-    for (const FeatureMask m : masks_) model_mask_ |= m;
-    binner_ = PointBinner(model_.box, bounds);
-    bounds_ = std::move(bounds);
-    values_.resize(bounds_.size() * size_t{kFeatureCount});
-  }
-
-  void ComputeFeatures(const ScaledCloudView& view, uint32_t count, int64_t inside) {
-    if (view.rgb != nullptr && NeedsConversion(model_mask_)) ConvertColours(view, count);
-    for (size_t v = 0; v < bounds_.size(); ++v) {
-      double* f = &values_[v * size_t{kFeatureCount}];
-      std::fill(f, f + kFeatureCount, kMissing);
-      const std::span<const uint32_t> points = binner_.Points(v);
-      if (points.size() < static_cast<size_t>(model_.min_points)) continue;
-      ComputeMaskedFeatures(view, points, inside, bounds_[v], masks_[v], scratch_, f);
-    }
-  }
-
-  // A point lies in several voxels: its HSV and Y'CbCr values are worked out once, for the
-  // points of the voxels that read them.
-  void ConvertColours(const ScaledCloudView& view, uint32_t count) {
-    ConvertedColours& colours = scratch_.converted;
-    colours.marked.assign(count, 0);
-    for (size_t v = 0; v < bounds_.size(); ++v) {
-      const std::span<const uint32_t> points = binner_.Points(v);
-      if (NeedsConversion(masks_[v]) && points.size() >= static_cast<size_t>(model_.min_points)) {
-        MarkForConversion(points, colours);
-      }
-    }
-    ConvertMarkedColours(view, model_mask_, colours);
+    values_.resize(bounds.size() * size_t{kFeatureCount});
+    features_ = ModelFeatures(model_.box, bounds, std::move(masks), model_.min_points);
   }
 
   // The training matrix holds float32, so a value is rounded to float before the comparison,
@@ -138,12 +104,8 @@ class Classifier::Impl {
 
   AttributeModel model_;
   std::vector<CompiledStump> stumps_;
-  std::vector<VoxelBounds> bounds_;  // the used voxels
-  std::vector<FeatureMask> masks_;   // per used voxel, the features its stumps read
-  FeatureMask model_mask_ = 0;       // the union of masks_
-  PointBinner binner_;
+  ModelFeatures features_;      // of the used voxels, with the features their stumps read
   std::vector<double> values_;  // kFeatureCount per used voxel
-  FeatureScratch scratch_;
 };
 
 Classifier::Classifier(AttributeModel model) : impl_(std::make_unique<Impl>(std::move(model))) {}

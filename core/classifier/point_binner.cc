@@ -2,18 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
+#include <stdexcept>
 
 #include "core/features/preprocess.h"
+#include "core/features/voxel_moments.h"
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
 
-// Neighbouring points of a scan mostly fall in the same voxels, so Bin lays the points out in
-// runs sharing one voxel list (one look-up and no branch per point, but at the change of run),
-// and then appends each run to each voxel of its list. A point outside B is looked up at the
-// nearest face and not kept, rather than skipped. With SSE2 four points go through each step at
-// once; every lane computes what the scalar code computes, so the results are the same.
+// With SSE2 four points go through each step at once; every lane computes what the scalar code
+// computes, so the results are the same.
 
 namespace tessera {
 namespace {
@@ -81,69 +79,68 @@ struct PointBinner::Lanes {
   VoxelLookup::Lanes lookup;
   __m128d z_factor;
   __m128 lo[3], hi[3];  // B
+  __m128 grid_scale;    // 2^20
+  // Where the results go: member vectors' data, so that the stores cannot alias the constants.
+  uint32_t* sets;
+  int32_t* grid[3];
 };
 #endif
-
-struct PointBinner::Runs {
-  uint32_t* points;  // run_points_
-  Run* closed;       // runs_
-  size_t count = 0;  // runs closed so far
-  int64_t kept = 0;
-  uint32_t open = 0, begin = 0, end = 0;  // the open run: list, points[begin, end)
-
-  // `list` is 0 for a point the crop drops: it only closes the open run.
-  [[gnu::always_inline]] void Add(uint32_t i, uint32_t list) {
-    if (list != open) {
-      if (open != 0) closed[count++] = {open, begin, end};
-      open = list;
-      begin = end;
-    }
-    points[end] = i;
-    end += static_cast<uint32_t>(list != 0);
-  }
-};
 
 PointBinner::PointBinner(const TessellationOptions& box, const std::vector<VoxelBounds>& voxels)
     : lookup_(box, voxels),
       half_depth_(FloatAtMost(box.box_depth / 2.0)),
       half_width_(FloatAtMost(box.box_width / 2.0)),
-      top_(FloatAtMost(box.box_height)),
-      voxels_(voxels.size()) {}
+      top_(FloatAtMost(box.box_height)) {
+  const double extent = std::max({static_cast<double>(half_depth_),
+                                  static_cast<double>(half_width_), static_cast<double>(top_)});
+  if (!(extent < 1024.0)) {
+    throw std::invalid_argument("PointBinner: the box reaches more than 1 km from the origin");
+  }
+  grid_limit_ = detail::GridCoordinate(extent);
+}
 
 void PointBinner::Bin(const ScaledCloudView& cloud, uint32_t count) {
-  if (run_points_.size() < size_t{count} + kBlock) run_points_.resize(size_t{count} + kBlock);
-  if (runs_.size() < size_t{count} + 1) runs_.resize(size_t{count} + 1);  // a run per point at most
-  Runs runs{run_points_.data(), runs_.data()};
+  if (sets_.size() < size_t{count}) {
+    sets_.resize(count);
+    for (auto& axis : grid_) axis.resize(count);
+  }
+  count_ = count;
+  kept_ = 0;
   uint32_t i = 0;
 #if defined(__SSE2__)
   const Lanes lanes{lookup_.MakeLanes(),
                     _mm_set1_pd(cloud.z_factor),
                     {_mm_set1_ps(-half_depth_), _mm_set1_ps(-half_width_), _mm_setzero_ps()},
-                    {_mm_set1_ps(half_depth_), _mm_set1_ps(half_width_), _mm_set1_ps(top_)}};
-  for (; i + 4 <= count; i += 4) BinFour(runs, i, cloud.xyz + 3 * size_t{i}, lanes);
+                    {_mm_set1_ps(half_depth_), _mm_set1_ps(half_width_), _mm_set1_ps(top_)},
+                    _mm_set1_ps(0x1p20f),
+                    sets_.data(),
+                    {grid_[0].data(), grid_[1].data(), grid_[2].data()}};
+  int64_t kept = 0;
+  for (; i + 4 <= count; i += 4) kept += BinFour(i, cloud.xyz + 3 * size_t{i}, lanes);
+  kept_ = kept;
 #endif
-  for (; i < count; ++i) BinOne(runs, i, cloud);
-  if (runs.open != 0) runs.closed[runs.count++] = {runs.open, runs.begin, runs.end};
-  kept_ = runs.kept;
-  Distribute({runs_.data(), runs.count});
+  for (; i < count; ++i) BinOne(i, cloud);
 }
 
-[[gnu::always_inline]] inline void PointBinner::BinOne(Runs& runs, uint32_t i,
-                                                       const ScaledCloudView& cloud) const {
+void PointBinner::BinOne(uint32_t i, const ScaledCloudView& cloud) {
   const float* p = cloud.xyz + 3 * size_t{i};
   const float x = p[0], y = p[1], z = cloud.ScaledZ(p[2]);
   // CropToBox's test; NaN fails it too, as CropToBox drops non-finite points first.
   const bool in =
       (std::abs(x) <= half_depth_) & (std::abs(y) <= half_width_) & (z >= 0.0f) & (z <= top_);
-  runs.kept += in;
-  const uint32_t list = lookup_.SetOf(Clamp(x, -half_depth_, half_depth_),
-                                      Clamp(y, -half_width_, half_width_), Clamp(z, 0.0f, top_));
-  runs.Add(i, list & (0u - static_cast<uint32_t>(in)));
+  kept_ += in;
+  const float v[3] = {Clamp(x, -half_depth_, half_depth_), Clamp(y, -half_width_, half_width_),
+                      Clamp(z, 0.0f, top_)};
+  sets_[i] = lookup_.SetOf(v[0], v[1], v[2]) & (0u - static_cast<uint32_t>(in));
+  for (size_t a = 0; a < 3; ++a) {
+    grid_[a][i] = static_cast<int32_t>(detail::GridCoordinate(static_cast<double>(v[a])));
+  }
 }
 
 #if defined(__SSE2__)
-[[gnu::always_inline]] inline void PointBinner::BinFour(Runs& runs, uint32_t i, const float* p,
-                                                        const Lanes& lanes) const {
+// A point outside B is looked up at the nearest face and given list 0, rather than skipped.
+[[gnu::always_inline]] inline int PointBinner::BinFour(uint32_t i, const float* p,
+                                                       const Lanes& lanes) const {
   __m128 v[3];
   Transpose(p, v[0], v[1], v[2]);
   v[2] = ScaleZ(v[2], lanes.z_factor);
@@ -154,33 +151,13 @@ void PointBinner::Bin(const ScaledCloudView& cloud, uint32_t count) {
                     _mm_and_ps(_mm_cmpge_ps(v[a], lanes.lo[a]), _mm_cmple_ps(v[a], lanes.hi[a])));
     // maxps gives its second operand when the first is NaN: NaN goes to the lower bound.
     v[a] = _mm_min_ps(_mm_max_ps(v[a], lanes.lo[a]), lanes.hi[a]);
+    // v · 2^20 is exact in float; cvtps2dq rounds it to nearest even, as llrint does.
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(lanes.grid[a] + i),
+                     _mm_cvtps_epi32(_mm_mul_ps(v[a], lanes.grid_scale)));
   }
-  runs.kept += kBits[_mm_movemask_ps(in)];
-  uint32_t sets[4];
-  lookup_.SetsOf(lanes.lookup, v[0], v[1], v[2], in, sets);
-#pragma GCC unroll 4
-  for (uint32_t k = 0; k < 4; ++k) runs.Add(i + k, sets[k]);
+  lookup_.SetsOf(lanes.lookup, v[0], v[1], v[2], in, lanes.sets + i);
+  return kBits[_mm_movemask_ps(in)];
 }
 #endif
-
-// Copies in blocks of kBlock points, some past a run's end into the buffers' slack (to be
-// overwritten by the next run or ignored).
-void PointBinner::Distribute(std::span<const Run> runs) {
-  for (auto& v : voxels_) v.size = 0;
-  for (const Run& run : runs) {
-    const uint32_t length = run.end - run.begin;
-    for (const uint32_t v : lookup_.Voxels(run.set)) {
-      VoxelPoints& to = voxels_[v];
-      if (to.buffer.size() < to.size + length + kBlock) [[unlikely]] {
-        to.buffer.resize(2 * (to.size + length + kBlock));  // grows until the largest cloud fits
-      }
-      uint32_t* out = to.buffer.data() + to.size;
-      for (uint32_t k = run.begin; k < run.end; k += kBlock, out += kBlock) {
-        std::memcpy(out, &run_points_[k], kBlock * sizeof(uint32_t));  // fixed size: inlined
-      }
-      to.size += length;
-    }
-  }
-}
 
 }  // namespace tessera

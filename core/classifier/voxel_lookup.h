@@ -90,6 +90,8 @@ class VoxelLookup {
     }
   }
 #endif
+  // The number of lists, list 0 (the empty one) included.
+  size_t set_count() const { return set_begin_.size() - 1; }
   // The voxels of list `set` (indices into the constructor's list), ascending.
   std::span<const uint32_t> Voxels(uint32_t set) const {
     return {set_voxels_.data() + set_begin_[set], set_voxels_.data() + set_begin_[set + 1]};

@@ -3,4 +3,5 @@ target_sources(tessera_core PRIVATE
   feature_sets.cc
   preprocess.cc
   voxel_features.cc
+  voxel_moments.cc
 )

@@ -194,19 +194,25 @@ void SortByCoordinates(const PointCloud& cloud, std::vector<uint64_t>& keys,
 
 // Everything about the cloud that every tessellation uses.
 struct CloudIndex {
-  std::vector<detail::Colour> colours;
+  std::vector<detail::ColourCode> codes;
+  std::vector<detail::GridPoint> grid;
   int64_t finite_points = 0;
   AxisCellsOfPoints cells;
   std::array<std::vector<uint32_t>, 3> sorted;
   std::vector<uint64_t> keys;
 
   void Build(const PointCloud& cloud, const Layout& layout) {
-    detail::ConvertColours(cloud, colours);
+    detail::EncodeColours(cloud, codes);
+    detail::GridCoordinates(cloud, grid);
     finite_points = CountFinitePoints(cloud);
     LocatePoints(cloud, layout, cells);
     SortByCoordinates(cloud, keys, sorted);
   }
 };
+
+const detail::ColourCode* CodesOf(const CloudIndex& index) {
+  return index.codes.empty() ? nullptr : index.codes.data();
+}
 
 // Point indices grouped by voxel, ascending within each (as PointsInVoxel lists them, so sums
 // run in the same order), and each voxel's coordinates in ascending order, for the medians.
@@ -250,10 +256,11 @@ struct Groups {
     }
   }
 
-  detail::VoxelPoints Of(size_t v, const detail::Colour* colours) const {
+  detail::VoxelPoints Of(size_t v, const CloudIndex& index) const {
     const size_t b = start[v], n = start[v + 1] - start[v];
     return {std::span<const uint32_t>(order.data() + b, n),
-            colours,
+            CodesOf(index),
+            index.grid.data(),
             {std::span<const float>(sorted[0].data() + b, n),
              std::span<const float>(sorted[1].data() + b, n),
              std::span<const float>(sorted[2].data() + b, n)}};
@@ -287,15 +294,13 @@ struct Workspace {
   detail::VoxelScratch scratch;
 };
 
-const detail::Colour* ColoursOf(const CloudIndex& index) {
-  return index.colours.empty() ? nullptr : index.colours.data();
-}
-
 // A tessellation whose voxels are no grid: each voxel scans the cloud.
 void WriteScanned(const TessellationSet& set, const Tessellation& t, RowWriter& writer) {
   for (size_t v = t.first_voxel; v < t.first_voxel + t.voxel_count; ++v) {
     const std::vector<uint32_t> indices = PointsInVoxel(writer.cloud, set.voxels[v]);
-    writer.Write(v, set.voxels[v], {.indices = indices, .colours = ColoursOf(writer.index)});
+    writer.Write(
+        v, set.voxels[v],
+        {.indices = indices, .codes = CodesOf(writer.index), .grid = writer.index.grid.data()});
   }
 }
 
@@ -334,7 +339,7 @@ void ComputeFeatureRow(const PointCloud& cloud_in_box, const TessellationSet& se
     groups.Build(cloud_in_box, index, *grid, t.voxel_count);
     for (size_t v = 0; v < t.voxel_count; ++v) {
       const size_t voxel = t.first_voxel + v;
-      writer.Write(voxel, set.voxels[voxel], groups.Of(v, ColoursOf(index)));
+      writer.Write(voxel, set.voxels[voxel], groups.Of(v, index));
     }
   }
 }

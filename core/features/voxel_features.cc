@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "core/features/voxel_features_detail.h"
 
@@ -11,7 +12,8 @@ namespace tessera {
 namespace {
 
 constexpr double kMissing = std::numeric_limits<double>::quiet_NaN();
-using detail::Colour;
+using detail::ColourCode;
+using detail::GridPoint;
 using detail::VoxelPoints;
 using detail::VoxelScratch;
 
@@ -21,123 +23,55 @@ double Ratio(double numerator, double denominator) {
   return denominator > 0 ? numerator / denominator : kMissing;
 }
 
-// The usual median: the mean of the two middle values for an even count (the spencer code takes
-// the upper one).
-double Median(std::vector<double>& values) {
-  const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), mid, values.end());
-  if (values.size() % 2 == 1) return *mid;
-  return 0.5 * (*std::max_element(values.begin(), mid) + *mid);
+GridPoint GridOf(const float* p) {
+  return {detail::GridCoordinate(static_cast<double>(p[0])),
+          detail::GridCoordinate(static_cast<double>(p[1])),
+          detail::GridCoordinate(static_cast<double>(p[2]))};
 }
 
-Eigen::Vector3d CentreOf(const VoxelBounds& voxel) {
-  return {0.5 * (voxel.x0 + voxel.x1), 0.5 * (voxel.y0 + voxel.y1), 0.5 * (voxel.z0 + voxel.z1)};
-}
-
-// "Centred on the voxel": coordinates are taken relative to the voxel centre, in double, before
-// any sum. Every feature is translation invariant, so this changes no value; it keeps sums of
-// squares and fourth powers small, so nothing cancels when a voxel lies far from the origin.
-void CentrePoints(const PointCloud& cloud, std::span<const uint32_t> indices,
-                  const Eigen::Vector3d& centre, std::vector<Eigen::Vector3d>& points) {
+// "Centred on the voxel": the points relative to the voxel centre on the grid, whose sums the
+// features are computed from; products of coordinates must fit 64 bits.
+void CentrePoints(const PointCloud& cloud, const VoxelPoints& in, const GridPoint& centre,
+                  std::vector<GridPoint>& points) {
+  constexpr int64_t kLimit = int64_t{1} << 30;
   points.clear();
-  for (const uint32_t i : indices) {
-    const float* p = &cloud.xyz[3 * size_t{i}];
-    points.emplace_back(Eigen::Vector3d(static_cast<double>(p[0]), static_cast<double>(p[1]),
-                                        static_cast<double>(p[2])) -
-                        centre);
+  for (const uint32_t i : in.indices) {
+    const GridPoint q = in.grid != nullptr ? in.grid[i] : GridOf(&cloud.xyz[3 * size_t{i}]);
+    const GridPoint d = {q[0] - centre[0], q[1] - centre[1], q[2] - centre[2]};
+    for (const int64_t v : d) {
+      if (v >= kLimit || v <= -kLimit) {
+        throw std::invalid_argument(
+            "voxel features: a point lies more than 1 km from the voxel "
+            "centre");
+      }
+    }
+    points.push_back(d);
   }
 }
 
-// f3-f9 from the centroid, the scatter matrix and its eigenvalues.
-void ShapeFeatures(const std::vector<Eigen::Vector3d>& points, FeatureVector& f) {
-  const double n = static_cast<double>(points.size());
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : points) mean += p;
-  mean /= n;
-  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-  double sum_sq = 0, sum_fourth = 0;
-  for (const auto& p : points) {
-    const Eigen::Vector3d d = p - mean;
-    scatter.noalias() += d * d.transpose();
-    const double sq = d.squaredNorm();
-    sum_sq += sq;
-    sum_fourth += sq * sq;
-  }
-  detail::EigenFeatures(scatter, n, f.data());
-  f[5] = std::sqrt(sum_sq / (n - 1));
-  f[6] = Ratio(sum_fourth, f[5]);  // as printed: sum of ||x - mean||^4 over f6, no 1/n
-}
-
-// The median of the centred coordinates from the voxel's coordinates in ascending order: centring
-// keeps the order, so these are the values Median selects.
-double SortedMedian(std::span<const float> sorted, double centre) {
+// The median of the centred grid coordinates from the voxel's coordinates in ascending order:
+// the grid keeps the order, so these are the values MedianOf selects.
+double SortedMedian(std::span<const float> sorted, int64_t centre) {
+  const auto at = [&](size_t k) {
+    return static_cast<double>(detail::GridCoordinate(static_cast<double>(sorted[k])) - centre);
+  };
   const size_t mid = sorted.size() / 2;
-  const double upper = static_cast<double>(sorted[mid]) - centre;
-  if (sorted.size() % 2 == 1) return upper;
-  return 0.5 * ((static_cast<double>(sorted[mid - 1]) - centre) + upper);
+  if (sorted.size() % 2 == 1) return at(mid);
+  return 0.5 * (at(mid - 1) + at(mid));
 }
 
-// f8: mean Euclidean distance to the vector of component-wise medians.
-double MeanDeviationFromMedian(const VoxelPoints& in, const Eigen::Vector3d& centre,
-                               VoxelScratch& s) {
-  const std::vector<Eigen::Vector3d>& points = s.points;
-  Eigen::Vector3d median;
-  for (int axis = 0; axis < 3; ++axis) {
-    const std::span<const float> sorted = in.sorted[static_cast<size_t>(axis)];
-    if (sorted.size() == points.size()) {
-      median(axis) = SortedMedian(sorted, centre(axis));
+std::array<double, 3> Medians(const VoxelPoints& in, const GridPoint& centre, VoxelScratch& s) {
+  std::array<double, 3> median;
+  for (size_t a = 0; a < 3; ++a) {
+    if (in.sorted[a].size() == s.points.size()) {
+      median[a] = SortedMedian(in.sorted[a], centre[a]);
       continue;
     }
-    s.values.resize(points.size());
-    for (size_t i = 0; i < points.size(); ++i) s.values[i] = points[i](axis);
-    median(axis) = Median(s.values);
+    s.values.resize(s.points.size());
+    for (size_t k = 0; k < s.points.size(); ++k) s.values[k] = s.points[k][a];
+    median[a] = detail::MedianOf(s.values, s.buffer);
   }
-  double sum = 0;
-  for (const auto& p : points) sum += (p - median).norm();
-  return sum / static_cast<double>(points.size());
-}
-
-// f10-f12: extents along x (depth), y (width), z (height).
-void ExtentFeatures(const std::vector<Eigen::Vector3d>& points, FeatureVector& f) {
-  Eigen::Vector3d lo = points.front(), hi = points.front();
-  for (const auto& p : points) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  for (int axis = 0; axis < 3; ++axis) f[static_cast<size_t>(9 + axis)] = hi(axis) - lo(axis);
-}
-
-// Component-wise arithmetic means of the nine colour values into f13, f14, f15, f19, ...,
-// standard deviations (n - 1, two passes) into f16, f17, f18, f22, .... Each channel's sums run
-// over the points in order, as one channel at a time would.
-template <typename ColourOf>
-void ColourStats(size_t count, ColourOf colour_of, FeatureVector& f) {
-  using Channels = Eigen::Array<double, 9, 1>;  // lanes add independently: order is kept
-  const auto channels = [&](size_t k) { return Eigen::Map<const Channels>(colour_of(k).data()); };
-  const double n = static_cast<double>(count);
-  Channels sum = Channels::Zero(), sum_sq = Channels::Zero();
-  for (size_t k = 0; k < count; ++k) sum += channels(k);
-  const Channels mean = sum / n;
-  for (size_t k = 0; k < count; ++k) sum_sq += (channels(k) - mean) * (channels(k) - mean);
-  for (int c = 0; c < 9; ++c) {
-    const auto first = static_cast<size_t>(12 + 6 * (c / 3) + c % 3);  // f13, f19, f25 ...
-    f[first] = mean(c);
-    f[first + 3] = std::sqrt(sum_sq(c) / (n - 1));
-  }
-}
-
-void ColourFeatures(const PointCloud& cloud, const VoxelPoints& in, VoxelScratch& s,
-                    FeatureVector& f) {
-  if (in.colours != nullptr) {
-    ColourStats(
-        in.indices.size(), [&](size_t k) -> const Colour& { return in.colours[in.indices[k]]; }, f);
-    return;
-  }
-  s.colours.clear();
-  for (const uint32_t i : in.indices)
-    s.colours.push_back(detail::ConvertColour(&cloud.rgb[3 * size_t{i}]));
-  ColourStats(
-      s.colours.size(), [&](size_t k) -> const Colour& { return s.colours[k]; }, f);
+  return median;
 }
 
 }  // namespace
@@ -242,31 +176,38 @@ void EigenFeatures(const Eigen::Matrix3d& scatter, double n, double* f) {
   f[8] = l3 / n;
 }
 
-Colour ConvertColour(const uint8_t* rgb) {
-  const double r = rgb[0], g = rgb[1], b = rgb[2];
-  const std::array<double, 3> hsv = RgbToHsv(r, g, b);
-  const std::array<double, 3> ycc = RgbToYCbCr(r, g, b);
-  return {r, g, b, hsv[0], hsv[1], hsv[2], ycc[0], ycc[1], ycc[2]};
+void EncodeColours(const PointCloud& cloud, std::vector<ColourCode>& codes) {
+  codes.clear();
+  if (!cloud.HasColour()) return;
+  for (size_t i = 0; i < cloud.size(); ++i) codes.push_back(EncodeColour(&cloud.rgb[3 * i]));
 }
 
-void ConvertColours(const PointCloud& cloud, std::vector<Colour>& colours) {
-  colours.clear();
-  if (!cloud.HasColour()) return;
-  for (size_t i = 0; i < cloud.size(); ++i) colours.push_back(ConvertColour(&cloud.rgb[3 * i]));
+void GridCoordinates(const PointCloud& cloud, std::vector<GridPoint>& grid) {
+  grid.clear();
+  for (size_t i = 0; i < cloud.size(); ++i) grid.push_back(GridOf(&cloud.xyz[3 * i]));
+}
+
+GridPoint GridCentre(const VoxelBounds& voxel) {
+  return {GridCoordinate(0.5 * (voxel.x0 + voxel.x1)), GridCoordinate(0.5 * (voxel.y0 + voxel.y1)),
+          GridCoordinate(0.5 * (voxel.z0 + voxel.z1))};
 }
 
 void FeaturesOfPoints(const PointCloud& cloud, const VoxelPoints& in, int64_t cloud_points,
                       const VoxelBounds& voxel, VoxelScratch& scratch, FeatureVector& f) {
   f.fill(kMissing);
   if (in.indices.size() < size_t{kMinVoxelPoints}) return;
-  const Eigen::Vector3d centre = CentreOf(voxel);
-  CentrePoints(cloud, in.indices, centre, scratch.points);
-  f[0] = static_cast<double>(in.indices.size());
-  f[1] = Ratio(f[0], static_cast<double>(cloud_points));
-  ShapeFeatures(scratch.points, f);
-  f[7] = MeanDeviationFromMedian(in, centre, scratch);
-  ExtentFeatures(scratch.points, f);
-  if (cloud.HasColour()) ColourFeatures(cloud, in, scratch, f);
+  const GridPoint centre = GridCentre(voxel);
+  CentrePoints(cloud, in, centre, scratch.points);
+  VoxelMoments m;
+  for (const GridPoint& d : scratch.points) m.AddPoint(d);
+  if (cloud.HasColour()) {
+    for (const uint32_t i : in.indices) {
+      m.AddColour(in.codes != nullptr ? in.codes[i] : EncodeColour(&cloud.rgb[3 * size_t{i}]));
+    }
+  }
+  FeaturesFromMoments(m, cloud_points, cloud.HasColour(), kAllFeatures, f.data());
+  PointFeatures(scratch.points, CentredMean(m, GridPoint{}), Medians(in, centre, scratch),
+                kAllFeatures, f.data());
 }
 
 }  // namespace detail

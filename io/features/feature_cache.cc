@@ -35,7 +35,7 @@ static_assert(std::endian::native == std::endian::little, "the cache file is lit
 
 constexpr char kMagic[8] = {'T', 'E', 'S', 'S', 'F', 'E', 'A', 'T'};
 // Bump when the layout or the value of any feature changes: older files are then rebuilt.
-constexpr uint32_t kLayoutVersion = 1;
+constexpr uint32_t kLayoutVersion = 2;  // 2: features from exact sums on the 2^-20 m grid
 constexpr uint64_t kFixedHeaderBytes = 48;
 constexpr uint64_t kPage = 4096;  // the matrix starts on a page boundary on any usual system
 constexpr size_t kHashBlockBytes = size_t{4} << 20;

@@ -4,7 +4,9 @@
 usage: check_features.py POINTS.txt FEATURES.json
 POINTS.txt holds one point a line, "x y z r g b" (x, y, z float32 values printed exactly);
 FEATURES.json is the output of `tessera features --json` on the same points. Exits 1 on the first
-feature that differs by more than 1e-9 (relative to max(1, |value|)).
+feature that differs by more than its tolerance: 1e-9 relative to max(1, |value|) where Tessera's
+sums are exact, and what the 2^-20 m grid of the coordinates and the 1/4096 degree and 2^-20 steps
+of H and S allow elsewhere (docs/features.md, Exact sums).
 """
 import colorsys
 import json
@@ -42,6 +44,26 @@ def features(xyz, rgb, voxel):
     return [float(v) for v in f]
 
 
+GRID = 2.0 ** -20
+
+
+def tolerance(i, want):
+    """Of feature i (0-based) whose numpy value is `want`."""
+    if 2 <= i <= 4:
+        return 2e-5  # shape ratios
+    if i in (5, 7, 9, 10, 11):
+        return 2 * GRID  # lengths in metres
+    if i == 6:
+        return 1e-4 * abs(want)
+    if i == 8:
+        return 1e-7 + 1e-4 * abs(want)
+    if i in (18, 21):
+        return 0.5 / 4096  # degrees
+    if i in (19, 22):
+        return GRID / 2
+    return 1e-9 * max(1, abs(want))
+
+
 def main():
     data = np.loadtxt(sys.argv[1], ndmin=2)
     xyz = data[:, :3].astype(np.float32).astype(np.float64)
@@ -53,7 +75,7 @@ def main():
         print("wrong shape or point count", file=sys.stderr)
         return 1
     for i, (g, w) in enumerate(zip(got, want)):
-        if (g is None) != (w is None) or (w is not None and abs(g - w) > 1e-9 * max(1, abs(w))):
+        if (g is None) != (w is None) or (w is not None and abs(g - w) > tolerance(i, w)):
             print(f"f{i + 1}: tessera {g}, numpy {w}", file=sys.stderr)
             return 1
     return 0

@@ -10,8 +10,8 @@
 #include <numbers>
 #include <random>
 
-#include "core/classifier/masked_colour.h"
-#include "core/classifier/masked_features.h"
+#include "core/classifier/colour_codes.h"
+#include "core/classifier/model_features.h"
 #include "core/classifier/voxel_lookup.h"
 #include "core/features/preprocess.h"
 #include "core/features/voxel_features.h"
@@ -276,102 +276,69 @@ TEST(Classifier, IsMovable) {
   EXPECT_EQ(b.model().stumps.size(), 20u);
 }
 
-// What the classifier does before a voxel's features: the colours of its points converted once.
-void ConvertFor(const ScaledCloudView& view, size_t cloud_size, std::span<const uint32_t> points,
-                FeatureMask mask, FeatureScratch& scratch) {
-  if (view.rgb == nullptr) return;
-  scratch.converted.marked.assign(cloud_size, 0);
-  MarkForConversion(points, scratch.converted);
-  ConvertMarkedColours(view, mask, scratch.converted);
-}
-
 bool SameBits(double a, double b) {
   return (std::isnan(a) && std::isnan(b)) ||
          std::bit_cast<uint64_t>(a) == std::bit_cast<uint64_t>(b);
 }
 
-TEST(MaskedFeatures, EqualComputeFeaturesOfPointsBitForBit) {
+// Every wanted feature of a sample of the default voxels against ComputeFeaturesOfPoints, bit
+// for bit: all 30 of some voxels, one of others, so that every feature is asked for alone too
+// (then only its own sums are made).
+TEST(ModelFeatures, EqualComputeFeaturesOfPointsBitForBit) {
   const TessellationSet& set = DefaultSet();
   std::mt19937 rng(21);
   for (int round = 0; round < 4; ++round) {
     CloudSpec spec;
     spec.colour = round != 3;
+    spec.holes = round == 2;
     const PointCloud cloud = CropToBox(ScaleToHeight(RandomCloud(rng, spec)), set.options);
+    const int64_t n = CountFinitePoints(cloud);
+    std::vector<VoxelBounds> voxels;
+    std::vector<FeatureMask> masks;
+    for (size_t v = static_cast<size_t>(round); v < set.voxels.size(); v += 23) {
+      voxels.push_back(set.voxels[v]);
+      const int feature = static_cast<int>(voxels.size() % (kFeatureCount + 1)) - 1;
+      masks.push_back(feature < 0 ? kAllFeatures : FeatureBit(feature));
+    }
+    ModelFeatures features(set.options, voxels, masks, kMinVoxelPoints);
+    std::vector<double> values(voxels.size() * kFeatureCount);
     const ScaledCloudView view{cloud.xyz.data(), cloud.HasColour() ? cloud.rgb.data() : nullptr,
                                1.0};
-    const int64_t n = CountFinitePoints(cloud);
+    features.Compute(view, static_cast<uint32_t>(cloud.size()), values);
     int checked = 0;
-    for (size_t v = static_cast<size_t>(round); v < set.voxels.size(); v += 37) {
-      const std::vector<uint32_t> points = PointsInVoxel(cloud, set.voxels[v]);
-      if (points.size() < 4) continue;
-      ++checked;
-      const FeatureVector expected = ComputeFeaturesOfPoints(cloud, points, n, set.voxels[v]);
-      FeatureScratch scratch;
-      for (int feature = -1; feature < kFeatureCount; ++feature) {
-        const FeatureMask mask = feature < 0 ? ~FeatureMask{0} : FeatureBit(feature);
-        double f[kFeatureCount];
-        std::fill(f, f + kFeatureCount, std::numeric_limits<double>::quiet_NaN());
-        ConvertFor(view, cloud.size(), points, mask, scratch);
-        ComputeMaskedFeatures(view, points, n, set.voxels[v], mask, scratch, f);
-        for (int k = 0; k < kFeatureCount; ++k) {
-          if (!(mask & FeatureBit(k))) continue;
-          EXPECT_TRUE(SameBits(f[k], expected[static_cast<size_t>(k)]))
-              << "voxel " << v << " f" << k + 1 << ": " << f[k] << " vs "
-              << expected[static_cast<size_t>(k)];
-        }
+    for (size_t v = 0; v < voxels.size(); ++v) {
+      const std::vector<uint32_t> points = PointsInVoxel(cloud, voxels[v]);
+      const FeatureVector expected = ComputeFeaturesOfPoints(cloud, points, n, voxels[v]);
+      checked += points.size() >= 4;
+      for (int k = 0; k < kFeatureCount; ++k) {
+        if (!(masks[v] & FeatureBit(k))) continue;
+        const double got = values[v * kFeatureCount + static_cast<size_t>(k)];
+        EXPECT_TRUE(SameBits(got, expected[static_cast<size_t>(k)]))
+            << "voxel " << v << " f" << k + 1 << ": " << got << " vs "
+            << expected[static_cast<size_t>(k)];
       }
     }
-    EXPECT_GT(checked, 50);
+    EXPECT_GT(checked, 100);
   }
 }
 
-// Greys, black, white, ties between the largest channels and random colours, 8 points a voxel,
-// so that every branch of the colour conversions decides some voxel's means and deviations.
-TEST(MaskedFeatures, ColourConversionsEqualTheReferenceOnAwkwardColours) {
-  std::mt19937 rng(17);
-  const VoxelBounds voxel{.x0 = 0, .y0 = 0, .z0 = 0, .x1 = 1, .y1 = 1, .z1 = 1};
-  auto channel = [&] {
-    return static_cast<uint8_t>(rng() % 4 == 0 ? 255 * (rng() % 2) : rng() % 256);
-  };
-  for (int round = 0; round < 3000; ++round) {
-    PointCloud cloud;
-    for (int k = 0; k < 8; ++k) {
-      for (int a = 0; a < 3; ++a) cloud.xyz.push_back(static_cast<float>(rng() % 1000) / 1000.0f);
-      uint8_t c[3] = {channel(), channel(), channel()};
-      switch (rng() % 5) {
-        case 0:
-          c[1] = c[2] = c[0];
-          break;  // grey
-        case 1:
-          c[1] = c[0];
-          break;  // red and green tie
-        case 2:
-          c[2] = c[1];
-          break;  // green and blue tie
-        case 3:
-          c[2] = c[0];
-          break;  // red and blue tie
-        default:
-          break;
-      }
-      cloud.rgb.insert(cloud.rgb.end(), c, c + 3);
-    }
-    const std::vector<uint32_t> points = PointsInVoxel(cloud, voxel);
-    ASSERT_EQ(points.size(), 8u);
-    const FeatureVector expected = ComputeFeaturesOfPoints(cloud, points, 8, voxel);
-    const ScaledCloudView view{cloud.xyz.data(), cloud.rgb.data(), 1.0};
-    FeatureScratch scratch;
-    double f[kFeatureCount];
-    ConvertFor(view, cloud.size(), points, ~FeatureMask{0}, scratch);
-    ComputeMaskedFeatures(view, points, 8, voxel, ~FeatureMask{0}, scratch, f);
-    for (size_t k = 12; k < 30; ++k) {
-      ASSERT_TRUE(SameBits(f[k], expected[k]))
-          << "f" << k + 1 << ": " << f[k] << " vs " << expected[k];
+// The vector code's H and S codes against the scalar definition, on every 24-bit colour.
+TEST(ColourCodes, VectorCodesEqualTheScalarOnesForEveryColour) {
+  std::vector<int32_t> rgb(256 * 256), h(256 * 256), s(256 * 256);
+  for (int red = 0; red < 256; ++red) {
+    for (int k = 0; k < 256 * 256; ++k) rgb[static_cast<size_t>(k)] = red | k << 8;
+    // An odd count, so that the last vector is partly filled.
+    const size_t count = red % 2 == 0 ? rgb.size() : rgb.size() - 3;
+    EncodeHueSaturation(rgb.data(), count, h.data(), s.data());
+    for (size_t k = 0; k < count; ++k) {
+      const int g = static_cast<int>(k % 256), b = static_cast<int>(k / 256);
+      ASSERT_EQ(h[k], detail::HueCode(red, g, b)) << red << " " << g << " " << b;
+      ASSERT_EQ(s[k], detail::SaturationCode(red, g, b)) << red << " " << g << " " << b;
     }
   }
 }
 
-TEST(MaskedFeatures, ScaleZOnTheFlyAsScaleToHeightDoes) {
+TEST(PointBinner, ScalesZOnTheFlyAsScaleToHeightDoesAndPutsPointsOnTheGrid) {
   std::mt19937 rng(8);
   CloudSpec spec;
   spec.outside = 0;
@@ -381,8 +348,16 @@ TEST(MaskedFeatures, ScaleZOnTheFlyAsScaleToHeightDoes) {
   float top = 0;
   for (size_t i = 0; i < raw.size(); ++i) top = std::max(top, raw.xyz[3 * i + 2]);
   const ScaledCloudView view{raw.xyz.data(), nullptr, 1.8 / static_cast<double>(top)};
-  for (uint32_t i = 0; i < raw.size(); ++i)
-    ASSERT_EQ(view.Z(i), static_cast<double>(scaled.xyz[3 * i + 2]));
+  PointBinner binner(DefaultSet().options, {DefaultSet().voxels[0]});
+  binner.Bin(view, static_cast<uint32_t>(raw.size() - 2));  // a scalar tail too
+  for (uint32_t i = 0; i + 2 < raw.size(); ++i) {
+    ASSERT_EQ(view.ScaledZ(raw.xyz[3 * i + 2]), scaled.xyz[3 * i + 2]);
+    for (size_t a = 0; a < 3; ++a) {
+      ASSERT_EQ(binner.grid()[a][i],
+                detail::GridCoordinate(static_cast<double>(scaled.xyz[3 * i + a])))
+          << i;
+    }
+  }
 }
 
 // Voxels with faces on the 12.5 mm lattice of the default tessellations, a double ulp either side

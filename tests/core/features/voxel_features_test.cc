@@ -3,8 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
+
+#include "core/features/voxel_moments.h"
 
 namespace tessera {
 namespace {
@@ -130,7 +135,8 @@ TEST(VoxelFeatures, EvenCountMedianIsTheMeanOfTheMiddleTwo) {
   const double u = 0.125;
   const std::vector<Point> points = {{0, 0, 0}, {u, u, 0}, {2 * u, 0, 0}, {3 * u, u, 0}};
   const FeatureVector f = ComputeVoxelFeatures(MakeCloud(points), kUnitVoxel);
-  EXPECT_NEAR(f[7], u * (2 * std::sqrt(2.5) + 2 * std::sqrt(0.5)) / 4, 1e-15);
+  // Each distance is rounded to the 2^-20 m grid before it is summed.
+  EXPECT_NEAR(f[7], u * (2 * std::sqrt(2.5) + 2 * std::sqrt(0.5)) / 4, detail::kGridUnit / 2);
 }
 
 TEST(VoxelFeatures, RgbMeansAndDeviations) {
@@ -248,6 +254,166 @@ TEST(VoxelFeatures, CoincidentPointsHaveNoShapeRatios) {
   EXPECT_EQ(f[8], 0.0);
   EXPECT_EQ(f[15], 0.0);
   EXPECT_DOUBLE_EQ(f[12], 10.0);
+}
+
+// The codes the features are summed from stay within their rounding of the conversions.
+TEST(VoxelFeatures, ColourCodesRoundTheConversionsOfEveryColour) {
+  for (int r = 0; r < 256; ++r) {
+    for (int g = 0; g < 256; ++g) {
+      for (int b = 0; b < 256; ++b) {
+        const uint8_t rgb[3] = {static_cast<uint8_t>(r), static_cast<uint8_t>(g),
+                                static_cast<uint8_t>(b)};
+        const detail::ColourCode code = detail::EncodeColour(rgb);
+        const std::array<double, 3> hsv = RgbToHsv(r, g, b), ycc = RgbToYCbCr(r, g, b);
+        const double want[9] = {1.0 * r, 1.0 * g, 1.0 * b, hsv[0], hsv[1],
+                                hsv[2],  ycc[0],  ycc[1],  ycc[2]};
+        for (size_t c = 0; c < 9; ++c) {
+          const double value = detail::kCodeOffset[c] + code[c] / detail::kCodeScale[c];
+          // Half a step for H and S; the others are exact up to the division's rounding.
+          const double step = c == 3 || c == 4 ? 0.5 / detail::kCodeScale[c] : 1e-12;
+          ASSERT_LE(std::abs(value - want[c]), step * (1 + 1e-9))
+              << "channel " << c << " of " << r << " " << g << " " << b;
+        }
+      }
+    }
+  }
+}
+
+// The radix selection against sorting, on spread, clustered and two-valued values, odd and even
+// counts, below and above the size where it starts counting.
+TEST(VoxelFeatures, MedianOfEqualsTheSortedMiddle) {
+  std::mt19937 rng(3);
+  std::vector<int64_t> buffer;
+  for (int round = 0; round < 400; ++round) {
+    const size_t n = 1 + rng() % (round < 200 ? 300 : 5000);
+    std::vector<int64_t> values(n);
+    for (int64_t& v : values) {
+      switch (round % 4) {
+        case 0:  // spread over a metre
+          v = static_cast<int64_t>(rng() % (1u << 20)) - (1 << 19);
+          break;
+        case 1:  // a narrow cluster with far outliers
+          v = rng() % 50 == 0 ? static_cast<int64_t>(rng())
+                              : 1000 + static_cast<int64_t>(rng() % 9);
+          break;
+        case 2:  // two values
+          v = rng() % 2 == 0 ? -5 : 1 << 20;
+          break;
+        default:  // one value
+          v = 42;
+      }
+    }
+    std::vector<int64_t> sorted = values;
+    std::sort(sorted.begin(), sorted.end());
+    const double want =
+        n % 2 == 1
+            ? static_cast<double>(sorted[n / 2])
+            : 0.5 * (static_cast<double>(sorted[n / 2 - 1]) + static_cast<double>(sorted[n / 2]));
+    ASSERT_EQ(detail::MedianOf(values, buffer), want) << "round " << round << " n " << n;
+  }
+}
+
+// The definitions computed the straightforward way: coordinates in double, means first, then
+// the sums around them (two passes), colours converted per point.
+FeatureVector TwoPassFeatures(const PointCloud& cloud, const std::vector<uint32_t>& indices,
+                              int64_t cloud_points) {
+  FeatureVector f;
+  f.fill(std::numeric_limits<double>::quiet_NaN());
+  const double n = static_cast<double>(indices.size());
+  std::vector<Eigen::Vector3d> p;
+  for (const uint32_t i : indices) {
+    p.emplace_back(cloud.xyz[3 * i], cloud.xyz[3 * i + 1], cloud.xyz[3 * i + 2]);
+  }
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& q : p) mean += q / n;
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  double sq = 0, fourth = 0;
+  for (const auto& q : p) {
+    scatter += (q - mean) * (q - mean).transpose();
+    sq += (q - mean).squaredNorm();
+    fourth += std::pow((q - mean).squaredNorm(), 2);
+  }
+  const Eigen::Vector3d l = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvalues();
+  const double sum = l.sum();
+  f[0] = n;
+  f[1] = n / static_cast<double>(cloud_points);
+  f[2] = 3 * l(0) / sum;
+  f[3] = 2 * (l(1) - l(0)) / sum;
+  f[4] = (l(2) - l(1)) / sum;
+  f[5] = std::sqrt(sq / (n - 1));
+  f[6] = fourth / f[5];
+  Eigen::Vector3d median, lo, hi;
+  for (int a = 0; a < 3; ++a) {
+    std::vector<double> v;
+    for (const auto& q : p) v.push_back(q(a));
+    std::sort(v.begin(), v.end());
+    median(a) = v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
+    lo(a) = v.front();
+    hi(a) = v.back();
+  }
+  double deviation = 0;
+  for (const auto& q : p) deviation += (q - median).norm() / n;
+  f[7] = deviation;
+  f[8] = l(0) / n;
+  for (int a = 0; a < 3; ++a) f[static_cast<size_t>(9 + a)] = hi(a) - lo(a);
+  std::vector<std::array<double, 9>> colours;
+  for (const uint32_t i : indices) {
+    const double r = cloud.rgb[3 * i], g = cloud.rgb[3 * i + 1], b = cloud.rgb[3 * i + 2];
+    const auto hsv = RgbToHsv(r, g, b);
+    const auto ycc = RgbToYCbCr(r, g, b);
+    colours.push_back({r, g, b, hsv[0], hsv[1], hsv[2], ycc[0], ycc[1], ycc[2]});
+  }
+  for (size_t c = 0; c < 9; ++c) {
+    double m = 0, d = 0;
+    for (const auto& v : colours) m += v[c] / n;
+    for (const auto& v : colours) d += (v[c] - m) * (v[c] - m);
+    const size_t first = 12 + 6 * (c / 3) + c % 3;
+    f[first] = m;
+    f[first + 3] = std::sqrt(d / (n - 1));
+  }
+  return f;
+}
+
+// Against TwoPassFeatures on random clouds and voxels. The tolerances are what the 2^-20 m grid
+// and the 1/4096 degree and 2^-20 steps of H and S allow (docs/features.md, Exact sums), with
+// room for the two-pass sums' own rounding; a wrong formula misses them by far more.
+TEST(VoxelFeatures, EqualAStraightforwardTwoPassComputationOnRandomClouds) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  int checked = 0;
+  for (int round = 0; round < 300; ++round) {
+    const double size = 0.05 + 0.75 * u(rng);
+    VoxelBounds v{.x0 = u(rng) - 0.5, .y0 = u(rng) - 0.5, .z0 = 1.8 * u(rng)};
+    v.x1 = v.x0 + size;
+    v.y1 = v.y0 + size * (0.5 + u(rng));
+    v.z1 = v.z0 + size * (0.5 + u(rng));
+    std::vector<Point> points;
+    const size_t count = 4 + rng() % 300;
+    // A slanted slab with noise, so that the shape ratios are far from 0 and 1.
+    for (size_t k = 0; k < count; ++k) {
+      const double a = u(rng), b = u(rng), c = 0.3 * a + 0.2 * b + 0.1 * u(rng);
+      points.push_back({v.x0 + (v.x1 - v.x0) * a, v.y0 + (v.y1 - v.y0) * b,
+                        v.z0 + (v.z1 - v.z0) * c, static_cast<uint8_t>(rng() % 256),
+                        static_cast<uint8_t>(rng() % 256), static_cast<uint8_t>(rng() % 256)});
+    }
+    const PointCloud cloud = MakeCloud(points);
+    const std::vector<uint32_t> inside = PointsInVoxel(cloud, v);
+    if (inside.size() < 4) continue;
+    ++checked;
+    const FeatureVector got = ComputeFeaturesOfPoints(cloud, inside, 1000, v);
+    const FeatureVector want = TwoPassFeatures(cloud, inside, 1000);
+    for (size_t k = 0; k < 30; ++k) {
+      double tolerance = 1e-9 * std::max(1.0, std::abs(want[k]));  // exact sums: rounding only
+      if (k >= 2 && k <= 4) tolerance = 2e-5;                      // ratios, from the grid
+      if (k == 5 || k == 7 || (k >= 9 && k <= 11)) tolerance = 2 * detail::kGridUnit;  // lengths
+      if (k == 6) tolerance = 1e-4 * std::abs(want[k]);
+      if (k == 8) tolerance = 1e-6 * size * size;
+      if (k == 18 || k == 21) tolerance = 0.5 / 4096;  // H's step
+      if (k == 19 || k == 22) tolerance = 0x1p-21;     // S's step
+      EXPECT_NEAR(got[k], want[k], tolerance) << "f" << k + 1 << " round " << round;
+    }
+  }
+  EXPECT_GT(checked, 250);
 }
 
 }  // namespace

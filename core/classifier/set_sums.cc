@@ -1,0 +1,285 @@
+#include "core/classifier/set_sums.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "core/classifier/colour_codes.h"
+
+// The sums run in doubles, which the compiler may add in any order and several lanes at once
+// (this file is built with -fassociative-math, CMakeLists.txt): every term is an integer of at
+// most `largest` and a run holds at most 2^53 / largest of them, so every partial sum, however
+// grouped, is an integer below 2^53 and exact. Each run's sums then go to 64-bit integers.
+
+namespace tessera {
+
+namespace {
+
+// The kernels are inlined into SumLists, which is compiled once per CPU kind (AVX-512, AVX2,
+// SSE2) and picked at load time: one call for all lists rather than one per list and kernel.
+#define TESSERA_KERNEL [[gnu::always_inline]] inline
+
+// Kernels over one run of a list's points; out receives the run's sums.
+TESSERA_KERNEL void SumGeometryRun(const int32_t* x, const int32_t* y, const int32_t* z, size_t n,
+                                   double* out) {
+  double sx = 0, sy = 0, sz = 0, xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+  for (size_t k = 0; k < n; ++k) {
+    const double a = x[k], b = y[k], c = z[k];
+    sx += a;
+    sy += b;
+    sz += c;
+    xx += a * a;
+    xy += a * b;
+    xz += a * c;
+    yy += b * b;
+    yz += b * c;
+    zz += c * c;
+  }
+  const double sums[9] = {sx, sy, sz, xx, xy, xz, yy, yz, zz};
+  std::copy(sums, sums + 9, out);
+}
+
+TESSERA_KERNEL void ExtentRun(const int32_t* v, size_t n, int32_t* lo, int32_t* hi) {
+  int32_t a = *lo, b = *hi;
+  for (size_t k = 0; k < n; ++k) {
+    a = std::min(a, v[k]);
+    b = std::max(b, v[k]);
+  }
+  *lo = a;
+  *hi = b;
+}
+
+// A point's colour packed as R | G << 8 | B << 16.
+[[gnu::always_inline]] inline int32_t Red(int32_t c) { return c & 255; }
+[[gnu::always_inline]] inline int32_t Green(int32_t c) { return (c >> 8) & 255; }
+[[gnu::always_inline]] inline int32_t Blue(int32_t c) { return c >> 16; }
+
+// The sums and squares of three channels, values(k) giving point k's.
+template <typename Values>
+TESSERA_KERNEL void SumChannelsRun(size_t n, Values values, double* out) {
+  double s0 = 0, s1 = 0, s2 = 0, q0 = 0, q1 = 0, q2 = 0;
+  for (size_t k = 0; k < n; ++k) {
+    const auto [a, b, c] = values(k);
+    s0 += a;
+    s1 += b;
+    s2 += c;
+    q0 += a * a;
+    q1 += b * b;
+    q2 += c * c;
+  }
+  const double sums[6] = {s0, s1, s2, q0, q1, q2};
+  std::copy(sums, sums + 6, out);
+}
+
+struct Three {
+  double a, b, c;
+};
+
+TESSERA_KERNEL void SumRgbRun(const int32_t* rgb, size_t n, double* out) {
+  SumChannelsRun(
+      n,
+      [&](size_t k) {
+        return Three{1.0 * Red(rgb[k]), 1.0 * Green(rgb[k]), 1.0 * Blue(rgb[k])};
+      },
+      out);
+}
+
+// The Y'CbCr codes (detail::LumaCode ...) worked out from R, G, B on the way.
+TESSERA_KERNEL void SumYCbCrRun(const int32_t* rgb, size_t n, double* out) {
+  SumChannelsRun(
+      n,
+      [&](size_t k) {
+        const double r = Red(rgb[k]), g = Green(rgb[k]), b = Blue(rgb[k]);
+        const double y = 299.0 * r + 587.0 * g + 114.0 * b;
+        return Three{y, 1000.0 * b - y, 1000.0 * r - y};
+      },
+      out);
+}
+
+// H and S from their codes, V as max(R, G, B).
+TESSERA_KERNEL void SumHsvRun(const int32_t* h, const int32_t* s, const int32_t* rgb, size_t n,
+                              double* out) {
+  SumChannelsRun(
+      n,
+      [&](size_t k) {
+        return Three{1.0 * h[k], 1.0 * s[k],
+                     1.0 * std::max(std::max(Red(rgb[k]), Green(rgb[k])), Blue(rgb[k]))};
+      },
+      out);
+}
+
+constexpr int64_t kLargestCode = int64_t{360} * 4096;  // of every colour code, H's
+
+int64_t AsInteger(double exact) { return static_cast<int64_t>(exact); }
+
+void AddChannels(const double* sums, int first, ListSums& out) {
+  for (int k = 0; k < 3; ++k) {
+    out.colour[static_cast<size_t>(first + k)] += AsInteger(sums[k]);
+    out.colour_sq[static_cast<size_t>(first + k)] += AsInteger(sums[3 + k]);
+  }
+}
+
+struct GroupedPoints {
+  const int32_t *x, *y, *z, *rgb, *hue, *saturation;
+};
+
+TESSERA_KERNEL void SumRun(const GroupedPoints& p, uint32_t groups, size_t begin, size_t end,
+                           ListSums& out) {
+  const size_t n = end - begin;
+  if (groups & kGeometrySums) {
+    double s[9];
+    SumGeometryRun(p.x + begin, p.y + begin, p.z + begin, n, s);
+    for (size_t a = 0; a < 3; ++a) out.sum[a] += AsInteger(s[a]);
+    for (size_t k = 0; k < 6; ++k) out.cross[k] += AsInteger(s[3 + k]);
+  }
+  if (groups & kExtentSums) {
+    const int32_t* axes[3] = {p.x + begin, p.y + begin, p.z + begin};
+    for (size_t a = 0; a < 3; ++a) ExtentRun(axes[a], n, &out.lo[a], &out.hi[a]);
+  }
+  double s[6];
+  if (groups & kRgbSums) {
+    SumRgbRun(p.rgb + begin, n, s);
+    AddChannels(s, detail::kRed, out);
+  }
+  if (groups & kHsvSums) {
+    SumHsvRun(p.hue + begin, p.saturation + begin, p.rgb + begin, n, s);
+    AddChannels(s, detail::kHue, out);
+  }
+  if (groups & kYCbCrSums) {
+    SumYCbCrRun(p.rgb + begin, n, s);
+    AddChannels(s, detail::kLuma, out);
+  }
+}
+
+}  // namespace
+
+// Each list's points in runs of at most `chunk` (see the top of this file).
+__attribute__((target_clones("avx512f", "avx2", "default"))) void SumLists(
+    const GroupedPoints& p, uint32_t groups, const uint32_t* start, std::span<const uint32_t> lists,
+    size_t chunk, ListSums* sums) {
+  for (const uint32_t list : lists) {
+    ListSums& out = sums[list];
+    out = ListSums{};
+    out.n = start[list + 1] - start[list];
+    out.lo.fill(std::numeric_limits<int32_t>::max());
+    out.hi.fill(std::numeric_limits<int32_t>::min());
+    for (size_t b = start[list]; b < start[list + 1]; b += chunk) {
+      SumRun(p, groups, b, std::min<size_t>(start[list + 1], b + chunk), out);
+    }
+  }
+}
+
+uint32_t SumGroupsOf(FeatureMask mask) {
+  uint32_t groups = 0;
+  if (mask & detail::kScatterBits) groups |= kGeometrySums;
+  if (mask & detail::kExtentBits) groups |= kExtentSums;
+  if (mask & detail::kRgbBits) groups |= kRgbSums;
+  if (mask & detail::kHsvBits) groups |= kHsvSums;
+  if (mask & detail::kYCbCrBits) groups |= kYCbCrSums;
+  return groups;
+}
+
+void AddListSums(const ListSums& list, uint32_t groups, detail::VoxelMoments& m) {
+  m.n += list.n;
+  if (groups & kGeometrySums) {
+    for (size_t a = 0; a < 3; ++a) m.sum[a] += list.sum[a];
+    for (size_t k = 0; k < 6; ++k) m.cross[k] += list.cross[k];
+  }
+  if (groups & kExtentSums) {
+    for (size_t a = 0; a < 3; ++a) {
+      m.lo[a] = std::min(m.lo[a], int64_t{list.lo[a]});
+      m.hi[a] = std::max(m.hi[a], int64_t{list.hi[a]});
+    }
+  }
+  const auto channels = [&](uint32_t group, size_t first) {
+    if (!(groups & group)) return;
+    for (size_t c = first; c < first + 3; ++c) {
+      m.colour[c] += list.colour[c];
+      m.colour_sq[c] += list.colour_sq[c];
+    }
+  };
+  channels(kRgbSums, detail::kRed);
+  channels(kHsvSums, detail::kHue);
+  channels(kYCbCrSums, detail::kLuma);
+}
+
+void ListSummer::Sum(const PointBinner& binner, const uint8_t* rgb, uint32_t groups) {
+  const int64_t largest = std::max(binner.grid_limit(), kLargestCode);
+  const int64_t largest_square = largest * largest;
+  chunk_ = (int64_t{1} << 53) / largest_square;
+  const int64_t most_points = std::numeric_limits<int64_t>::max() / largest_square;
+  if (static_cast<int64_t>(binner.sets().size()) > most_points) {
+    throw std::invalid_argument("Classify: more than " + std::to_string(most_points) +
+                                " points in one cloud");
+  }
+  Group(binner, rgb, groups);
+  if (groups & kHsvSums) {
+    const size_t n = x_.size();
+    EncodeHueSaturation(rgb_.data(), n, hue_.data(), saturation_.data());
+  }
+  SumLists({x_.data(), y_.data(), z_.data(), rgb_.data(), hue_.data(), saturation_.data()}, groups,
+           start_.data(), filled_, static_cast<size_t>(chunk_), sums_.data());
+}
+
+// A counting sort by list. Neighbouring points mostly share a list, so counting them in one
+// table would make each count wait for the one before; points go through in fours, each of the
+// four with its own counts and places (kLanes), and a list's points are its four lanes' one
+// after the other. The order within a list does not matter: its sums are exact. The dropped
+// points go to list 0's place like any other, which saves a branch per point; no sum reads them.
+void ListSummer::Group(const PointBinner& binner, const uint8_t* rgb, uint32_t groups) {
+  const std::span<const uint32_t> sets = binner.sets();
+  const size_t lists = binner.lookup().set_count();
+  counts_.assign(kLanes * lists, 0);
+  uint32_t* __restrict counts = counts_.data();
+  size_t i = 0;
+  for (; i + kLanes <= sets.size(); i += kLanes) {
+    for (size_t k = 0; k < kLanes; ++k) ++counts[k * lists + sets[i + k]];
+  }
+  for (; i < sets.size(); ++i) ++counts[sets[i]];
+  start_.resize(lists + 1);
+  filled_.clear();
+  uint32_t at = 0;
+  for (size_t s = 0; s < lists; ++s) {
+    start_[s] = at;
+    for (size_t k = 0; k < kLanes; ++k) {
+      const uint32_t n = counts[k * lists + s];
+      counts[k * lists + s] = at;  // now the lane's next place
+      at += n;
+    }
+    if (at > start_[s] && s > 0) filled_.push_back(static_cast<uint32_t>(s));
+  }
+  start_[lists] = at;
+  sums_.resize(lists);
+  for (auto* v : {&x_, &y_, &z_}) v->resize(at);
+  const bool colour = (groups & (kRgbSums | kHsvSums | kYCbCrSums)) != 0;
+  for (auto* v : {&rgb_, &hue_, &saturation_}) v->resize(colour ? at : 0);
+  Scatter(sets.data(), sets.size(), lists, binner.grid(), colour ? rgb : nullptr);
+}
+
+// Restrict: the int32 stores could otherwise alias the uint32 lists and places, which would
+// then be read again after each.
+void ListSummer::Scatter(const uint32_t* __restrict sets, size_t count, size_t lists,
+                         const std::array<std::vector<int32_t>, 3>& grid,
+                         const uint8_t* __restrict rgb) {
+  const int32_t *__restrict gx = grid[0].data(), *__restrict gy = grid[1].data(),
+                            *__restrict gz = grid[2].data();
+  int32_t* __restrict x = x_.data(), * __restrict y = y_.data(), * __restrict z = z_.data();
+  int32_t* __restrict packed = rgb_.data();
+  uint32_t* __restrict next = counts_.data();
+  const auto put = [&](size_t i, size_t lane) {
+    const uint32_t p = next[lane * lists + sets[i]]++;
+    x[p] = gx[i];
+    y[p] = gy[i];
+    z[p] = gz[i];
+    if (rgb != nullptr) {
+      packed[p] = rgb[3 * i] | rgb[3 * i + 1] << 8 | rgb[3 * i + 2] << 16;
+    }
+  };
+  size_t i = 0;
+  for (; i + kLanes <= count; i += kLanes) {
+    for (size_t k = 0; k < kLanes; ++k) put(i + k, k);
+  }
+  for (; i < count; ++i) put(i, 0);
+}
+
+}  // namespace tessera

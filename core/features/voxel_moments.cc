@@ -1,0 +1,209 @@
+#include "core/features/voxel_moments.h"
+
+#include <Eigen/Core>
+
+#include "core/features/voxel_features.h"
+#include "core/features/voxel_features_detail.h"
+
+namespace tessera::detail {
+namespace {
+
+constexpr double kMissing = std::numeric_limits<double>::quiet_NaN();
+
+double Ratio(double numerator, double denominator) {
+  return denominator > 0 ? numerator / denominator : kMissing;
+}
+
+// n Σ q_a q_b − Σ q_a Σ q_b, which is n² times the covariance: exact in 128 bits for the
+// voxels and clouds the features take (|q| < 2^31, n < 2^31), and the same from any origin.
+Int128 CentredCross(const VoxelMoments& m, size_t a, size_t b, size_t k) {
+  return Int128{m.n} * m.cross[k] - Int128{m.sum[a]} * m.sum[b];
+}
+
+// The scatter matrix Σ (q − q̄)(q − q̄)ᵀ in square metres.
+Eigen::Matrix3d Scatter(const VoxelMoments& m) {
+  const double n = static_cast<double>(m.n);
+  double s[6];
+  size_t k = 0;
+  for (size_t a = 0; a < 3; ++a) {
+    for (size_t b = a; b < 3; ++b, ++k) {
+      s[k] = static_cast<double>(CentredCross(m, a, b, k)) / n * (kGridUnit * kGridUnit);
+    }
+  }
+  Eigen::Matrix3d scatter;
+  scatter << s[0], s[1], s[2], s[1], s[3], s[4], s[2], s[4], s[5];
+  return scatter;
+}
+
+void GeometryFeatures(const VoxelMoments& m, FeatureMask mask, double* f) {
+  if (mask & kScatterBits) {
+    const Eigen::Matrix3d scatter = Scatter(m);
+    if (mask & (FeatureBits(2, 3) | FeatureBit(8))) EigenFeatures(scatter, f[0], f);
+    const double sum_sq = scatter(0, 0) + scatter(1, 1) + scatter(2, 2);
+    f[5] = std::sqrt(sum_sq / (f[0] - 1));
+  }
+  if (mask & kExtentBits) {
+    for (size_t a = 0; a < 3; ++a) f[9 + a] = static_cast<double>(m.hi[a] - m.lo[a]) * kGridUnit;
+  }
+}
+
+// Means, and deviations with n − 1 from n Σ c² − (Σ c)², exact in 128 bits.
+void ColourFeatures(const VoxelMoments& m, FeatureMask mask, double* f) {
+  const double n = static_cast<double>(m.n);
+  for (int ch = 0; ch < kChannels; ++ch) {
+    const int mean = 12 + 6 * (ch / 3) + ch % 3;  // f13, f14, f15, f19 ...
+    const double scale = kCodeScale[static_cast<size_t>(ch)];
+    if (mask & FeatureBit(mean)) {
+      f[mean] = kCodeOffset[static_cast<size_t>(ch)] +
+                static_cast<double>(m.colour[static_cast<size_t>(ch)]) / (n * scale);
+    }
+    if (mask & FeatureBit(mean + 3)) {
+      const Int128 sum = m.colour[static_cast<size_t>(ch)];
+      const Int128 spread = Int128{m.n} * m.colour_sq[static_cast<size_t>(ch)] - sum * sum;
+      f[mean + 3] = std::sqrt(static_cast<double>(spread) / (n * (n - 1))) / scale;
+    }
+  }
+}
+
+}  // namespace
+
+int32_t HueCode(int r, int g, int b) {
+  const int max = std::max({r, g, b});
+  const int delta = max - std::min({r, g, b});
+  if (delta == 0) return 0;  // greys have no hue; 0 as OpenCV gives them
+  // H = 60 N / delta degrees with N in [0, 6 delta): the reference's three branches, the red
+  // one wrapped by 360 degrees when negative.
+  int numerator;
+  if (max == r) {
+    numerator = g - b < 0 ? g - b + 6 * delta : g - b;
+  } else if (max == g) {
+    numerator = b - r + 2 * delta;
+  } else {
+    numerator = r - g + 4 * delta;
+  }
+  return (2 * 60 * 4096 * numerator + delta) / (2 * delta);
+}
+
+int32_t SaturationCode(int r, int g, int b) {
+  const int max = std::max({r, g, b});
+  if (max == 0) return 0;
+  const int delta = max - std::min({r, g, b});
+  return ((delta << 21) + max) / (2 * max);
+}
+
+ColourCode EncodeColour(const uint8_t* rgb) {
+  const int r = rgb[0], g = rgb[1], b = rgb[2];
+  return {r,
+          g,
+          b,
+          HueCode(r, g, b),
+          SaturationCode(r, g, b),
+          std::max({r, g, b}),
+          LumaCode(r, g, b),
+          BlueDifferenceCode(r, g, b),
+          RedDifferenceCode(r, g, b)};
+}
+
+std::array<double, 3> CentredMean(const VoxelMoments& m, const GridPoint& centre) {
+  std::array<double, 3> mean;
+  for (size_t a = 0; a < 3; ++a) {
+    mean[a] = static_cast<double>(m.sum[a] - m.n * centre[a]) / static_cast<double>(m.n);
+  }
+  return mean;
+}
+
+void FeaturesFromMoments(const VoxelMoments& m, int64_t cloud_points, bool colour, FeatureMask mask,
+                         double* f) {
+  f[0] = static_cast<double>(m.n);
+  f[1] = Ratio(f[0], static_cast<double>(cloud_points));
+  GeometryFeatures(m, mask, f);
+  if (colour) ColourFeatures(m, mask, f);
+}
+
+// The values of ranks first and first + 1 (or first again when it is the last) of the values
+// in `work`, which it reorders: a radix selection, because nth_element's comparisons mispredict
+// on every other value. Each step counts the values into 256 buckets of their range, keeps the
+// buckets holding the two ranks and repeats on them. Neighbouring values mostly fall in one
+// bucket, so four counts tables take the values in turn, lest each count wait for the one
+// before.
+std::array<int64_t, 2> RanksOf(std::vector<int64_t>& work, size_t first) {
+  constexpr size_t kBuckets = 256, kTables = 4;
+  size_t n = work.size();
+  while (n > 64) {
+    int64_t lo = work[0], hi = work[0];
+    for (size_t k = 0; k < n; ++k) {  // no branch, unlike minmax_element
+      lo = std::min(lo, work[k]);
+      hi = std::max(hi, work[k]);
+    }
+    const auto range = static_cast<uint64_t>(hi - lo);
+    if (range == 0) return {lo, lo};
+    int shift = 0;
+    while ((range >> shift) >= kBuckets) ++shift;
+    const auto bucket = [&](int64_t v) {
+      return static_cast<size_t>(static_cast<uint64_t>(v - lo) >> shift);
+    };
+    std::array<uint32_t, kTables * kBuckets> counts{};
+    size_t i = 0;
+    for (; i + kTables <= n; i += kTables) {
+      for (size_t t = 0; t < kTables; ++t) ++counts[t * kBuckets + bucket(work[i + t])];
+    }
+    for (; i < n; ++i) ++counts[bucket(work[i])];
+    const auto total = [&](size_t k) {
+      size_t c = 0;
+      for (size_t t = 0; t < kTables; ++t) c += counts[t * kBuckets + k];
+      return c;
+    };
+    // Buckets b .. last hold ranks first and first + 1; `below` values lie below them.
+    size_t below = 0, b = 0;
+    while (below + total(b) <= first) below += total(b++);
+    size_t last = b, upto = below + total(b);
+    while (upto <= first + 1 && upto < n) upto += total(++last);
+    size_t kept = 0;
+    for (size_t k = 0; k < n; ++k) {  // in place and without a branch: kept <= k
+      const int64_t v = work[k];
+      const size_t c = bucket(v);
+      work[kept] = v;
+      kept += static_cast<size_t>(c >= b && c <= last);
+    }
+    first -= below;
+    if (kept == n) break;  // the two ranks lie in the first and the last bucket
+    n = kept;
+  }
+  std::sort(work.begin(), work.begin() + static_cast<std::ptrdiff_t>(n));
+  return {work[first], work[std::min(first + 1, n - 1)]};
+}
+
+double MedianOf(std::span<const int64_t> values, std::vector<int64_t>& buffer) {
+  const size_t mid = values.size() / 2;
+  buffer.assign(values.begin(), values.end());
+  if (values.size() % 2 == 1) return static_cast<double>(RanksOf(buffer, mid)[0]);
+  const std::array<int64_t, 2> middle = RanksOf(buffer, mid - 1);
+  return 0.5 * (static_cast<double>(middle[0]) + static_cast<double>(middle[1]));
+}
+
+// Each point's term is rounded to an integer (‖d − d̄‖² to grid units², ‖d − m‖ to grid units)
+// before it is summed, so that the sums too are the same in any order.
+void PointFeatures(std::span<const GridPoint> d, const std::array<double, 3>& mean,
+                   const std::array<double, 3>& median, FeatureMask mask, double* f) {
+  const auto squared_distance = [](const GridPoint& p, const std::array<double, 3>& from) {
+    const double x = static_cast<double>(p[0]) - from[0], y = static_cast<double>(p[1]) - from[1],
+                 z = static_cast<double>(p[2]) - from[2];
+    return x * x + y * y + z * z;
+  };
+  if (mask & FeatureBit(6)) {
+    Int128 sum_fourth = 0;  // Σ ‖d − d̄‖⁴ in grid units⁴
+    for (const GridPoint& p : d) {
+      const Int128 sq = std::llrint(squared_distance(p, mean));
+      sum_fourth += sq * sq;
+    }
+    const double unit_fourth = kGridUnit * kGridUnit * kGridUnit * kGridUnit;
+    f[6] = Ratio(static_cast<double>(sum_fourth) * unit_fourth, f[5]);  // as printed: no 1/n
+  }
+  if (mask & FeatureBit(7)) {
+    int64_t sum = 0;
+    for (const GridPoint& p : d) sum += std::llrint(std::sqrt(squared_distance(p, median)));
+    f[7] = static_cast<double>(sum) * kGridUnit / static_cast<double>(d.size());
+  }
+}
+
+}  // namespace tessera::detail

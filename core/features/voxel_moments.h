@@ -1,0 +1,130 @@
+#pragma once
+
+// Exact sums over a voxel's points, from which every feature but f7 and f8 follows
+// (docs/features.md, Exact sums). Coordinates are taken on a grid of 2^-20 m and colours as
+// integer codes, so that every sum is a sum of integers: the same whatever the order or grouping
+// in which the points are added. That lets the real-time classifier add each point once into the
+// cell of the used voxels' faces it lies in and each voxel add up its cells, and still give the
+// training side's values bit for bit. Internal to core (core/features and core/classifier).
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <vector>
+
+namespace tessera {
+
+// Bit f set: feature f (0-based, f1 is 0) is wanted.
+using FeatureMask = uint32_t;
+constexpr FeatureMask FeatureBit(int feature) { return FeatureMask{1} << feature; }
+constexpr FeatureMask kAllFeatures = (FeatureMask{1} << 30) - 1;
+constexpr FeatureMask FeatureBits(int first, int count) {
+  FeatureMask m = 0;
+  for (int i = first; i < first + count; ++i) m |= FeatureBit(i);
+  return m;
+}
+
+namespace detail {
+
+__extension__ typedef __int128 Int128;  // GCC's; ISO C++ has no 128-bit integer
+
+// A coordinate on the grid: v · 2^20 rounded to the nearest integer (ties to even), exact for
+// |v| < 2^43 m. A float's own rounding to nearest even gives the same integer (v · 2^20 is exact
+// in float), which is what the classifier's vector code uses.
+constexpr double kGridUnit = 0x1p-20;  // metres
+inline int64_t GridCoordinate(double v) { return std::llrint(v * 0x1p20); }
+using GridPoint = std::array<int64_t, 3>;
+
+// A point's colour as nine integers, value = offset + code / scale:
+//   R, G, B as they are; H in 1/4096 degree and S in 2^-20, each the exact quotient rounded
+//   half up; V as max(R, G, B) (V = max / 255); Y' = (299 R + 587 G + 114 B) / 1000;
+//   Cb = 128 + (1000 B − 1000 Y') / 1772; Cr = 128 + (1000 R − 1000 Y') / 1402.
+enum ColourChannel : int {
+  kRed,
+  kGreen,
+  kBlue,
+  kHue,
+  kSaturation,
+  kValue,
+  kLuma,
+  kBlueDifference,
+  kRedDifference,
+  kChannels
+};
+using ColourCode = std::array<int32_t, kChannels>;
+inline constexpr std::array<double, kChannels> kCodeScale = {1,   1,    1,    4096, 0x1p20,
+                                                             255, 1000, 1772, 1402};
+inline constexpr std::array<double, kChannels> kCodeOffset = {0, 0, 0, 0, 0, 0, 0, 128, 128};
+ColourCode EncodeColour(const uint8_t* rgb);
+// The H and S codes alone (EncodeColour's), for the classifier's vector code to be checked by.
+int32_t HueCode(int r, int g, int b);
+int32_t SaturationCode(int r, int g, int b);
+// Y' and the two differences, 1000 times their value without the offset: exact integers.
+inline int32_t LumaCode(int r, int g, int b) { return 299 * r + 587 * g + 114 * b; }
+inline int32_t BlueDifferenceCode(int r, int g, int b) { return 1000 * b - LumaCode(r, g, b); }
+inline int32_t RedDifferenceCode(int r, int g, int b) { return 1000 * r - LumaCode(r, g, b); }
+
+// The sums of a voxel's points, each in any order. Coordinates may be taken from any origin on
+// the grid: every feature computed from them is the same (FeaturesFromMoments uses only
+// differences); only the mean for f7 needs the voxel centre (CentredMean).
+struct VoxelMoments {
+  int64_t n = 0;
+  GridPoint sum{};                // Σ q
+  std::array<Int128, 6> cross{};  // Σ q_a q_b: xx, xy, xz, yy, yz, zz
+  GridPoint lo{std::numeric_limits<int64_t>::max(), std::numeric_limits<int64_t>::max(),
+               std::numeric_limits<int64_t>::max()};
+  GridPoint hi{std::numeric_limits<int64_t>::min(), std::numeric_limits<int64_t>::min(),
+               std::numeric_limits<int64_t>::min()};
+  std::array<int64_t, kChannels> colour{};    // Σ code
+  std::array<Int128, kChannels> colour_sq{};  // Σ code²
+
+  // q must be within 2^31 of the origin, so that a product fits 64 bits.
+  void AddPoint(const GridPoint& q) {
+    ++n;
+    size_t k = 0;
+    for (size_t a = 0; a < 3; ++a) {
+      sum[a] += q[a];
+      lo[a] = std::min(lo[a], q[a]);
+      hi[a] = std::max(hi[a], q[a]);
+      for (size_t b = a; b < 3; ++b) cross[k++] += q[a] * q[b];
+    }
+  }
+  void AddColour(const ColourCode& c) {
+    for (size_t ch = 0; ch < kChannels; ++ch) {
+      colour[ch] += c[ch];
+      colour_sq[ch] += int64_t{c[ch]} * c[ch];
+    }
+  }
+};
+
+// The mean of the points relative to `centre` (grid units), for f7.
+std::array<double, 3> CentredMean(const VoxelMoments& m, const GridPoint& centre);
+
+// The features of `mask` that follow from the sums (f1-f6, f9-f30), into f[0..29] (f6 also when
+// f7 is asked for, which needs it); the others are left as they are. At least kMinVoxelPoints
+// points; `cloud_points` is the N of f2; without colour the colour features are left as they are.
+void FeaturesFromMoments(const VoxelMoments& m, int64_t cloud_points, bool colour, FeatureMask mask,
+                         double* f);
+
+// A median of f8, of one axis' values (at least one), the mean of the middle two for an even
+// count: an exact half of an integer. `buffer` is scratch.
+double MedianOf(std::span<const int64_t> values, std::vector<int64_t>& buffer);
+
+// f7 (which needs f6 in f[5]) and f8 of `mask`, from the points `d` relative to the voxel
+// centre (within 2^30 grid units of it), in any order, their mean relative to it and their
+// medians.
+void PointFeatures(std::span<const GridPoint> d, const std::array<double, 3>& mean,
+                   const std::array<double, 3>& median, FeatureMask mask, double* f);
+
+constexpr FeatureMask kPointFeatureBits = FeatureBit(6) | FeatureBit(7);  // f7, f8
+constexpr FeatureMask kScatterBits = FeatureBits(2, 5) | FeatureBit(8);   // f3-f7, f9
+constexpr FeatureMask kExtentBits = FeatureBits(9, 3);                    // f10-f12
+constexpr FeatureMask kRgbBits = FeatureBits(12, 6);
+constexpr FeatureMask kHsvBits = FeatureBits(18, 6);
+constexpr FeatureMask kYCbCrBits = FeatureBits(24, 6);
+
+}  // namespace detail
+}  // namespace tessera
