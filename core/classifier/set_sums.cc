@@ -19,10 +19,14 @@ namespace {
 // SSE2) and picked at load time: one call for all lists rather than one per list and kernel.
 #define TESSERA_KERNEL [[gnu::always_inline]] inline
 
-// Kernels over one run of a list's points; out receives the run's sums.
+// Kernels over one run of a list's points; out receives the run's sums. With kExtents the
+// minima and maxima come from the same pass.
+template <bool kExtents>
 TESSERA_KERNEL void SumGeometryRun(const int32_t* x, const int32_t* y, const int32_t* z, size_t n,
-                                   double* out) {
+                                   double* out, ListSums& extents) {
   double sx = 0, sy = 0, sz = 0, xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+  int32_t lx = extents.lo[0], ly = extents.lo[1], lz = extents.lo[2];
+  int32_t hx = extents.hi[0], hy = extents.hi[1], hz = extents.hi[2];
   for (size_t k = 0; k < n; ++k) {
     const double a = x[k], b = y[k], c = z[k];
     sx += a;
@@ -34,9 +38,19 @@ TESSERA_KERNEL void SumGeometryRun(const int32_t* x, const int32_t* y, const int
     yy += b * b;
     yz += b * c;
     zz += c * c;
+    if constexpr (kExtents) {
+      lx = std::min(lx, x[k]);
+      ly = std::min(ly, y[k]);
+      lz = std::min(lz, z[k]);
+      hx = std::max(hx, x[k]);
+      hy = std::max(hy, y[k]);
+      hz = std::max(hz, z[k]);
+    }
   }
   const double sums[9] = {sx, sy, sz, xx, xy, xz, yy, yz, zz};
   std::copy(sums, sums + 9, out);
+  extents.lo = {lx, ly, lz};
+  extents.hi = {hx, hy, hz};
 }
 
 TESSERA_KERNEL void ExtentRun(const int32_t* v, size_t n, int32_t* lo, int32_t* hi) {
@@ -126,13 +140,17 @@ struct GroupedPoints {
 TESSERA_KERNEL void SumRun(const GroupedPoints& p, uint32_t groups, size_t begin, size_t end,
                            ListSums& out) {
   const size_t n = end - begin;
+  const bool extents = (groups & kExtentSums) != 0;
   if (groups & kGeometrySums) {
     double s[9];
-    SumGeometryRun(p.x + begin, p.y + begin, p.z + begin, n, s);
+    if (extents) {
+      SumGeometryRun<true>(p.x + begin, p.y + begin, p.z + begin, n, s, out);
+    } else {
+      SumGeometryRun<false>(p.x + begin, p.y + begin, p.z + begin, n, s, out);
+    }
     for (size_t a = 0; a < 3; ++a) out.sum[a] += AsInteger(s[a]);
     for (size_t k = 0; k < 6; ++k) out.cross[k] += AsInteger(s[3 + k]);
-  }
-  if (groups & kExtentSums) {
+  } else if (extents) {
     const int32_t* axes[3] = {p.x + begin, p.y + begin, p.z + begin};
     for (size_t a = 0; a < 3; ++a) ExtentRun(axes[a], n, &out.lo[a], &out.hi[a]);
   }

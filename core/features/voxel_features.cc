@@ -30,23 +30,24 @@ GridPoint GridOf(const float* p) {
 }
 
 // "Centred on the voxel": the points relative to the voxel centre on the grid, whose sums the
-// features are computed from; products of coordinates must fit 64 bits.
+// features are computed from.
 void CentrePoints(const PointCloud& cloud, const VoxelPoints& in, const GridPoint& centre,
                   std::vector<GridPoint>& points) {
-  constexpr int64_t kLimit = int64_t{1} << 30;
   points.clear();
   for (const uint32_t i : in.indices) {
     const GridPoint q = in.grid != nullptr ? in.grid[i] : GridOf(&cloud.xyz[3 * size_t{i}]);
-    const GridPoint d = {q[0] - centre[0], q[1] - centre[1], q[2] - centre[2]};
-    for (const int64_t v : d) {
-      if (v >= kLimit || v <= -kLimit) {
-        throw std::invalid_argument(
-            "voxel features: a point lies more than 1 km from the voxel "
-            "centre");
-      }
-    }
-    points.push_back(d);
+    points.push_back({q[0] - centre[0], q[1] - centre[1], q[2] - centre[2]});
   }
+}
+
+// The largest distance from the centre, in grid units, that a point inside the voxel can have.
+int64_t GridBound(const VoxelBounds& voxel) {
+  const double half =
+      0.5 * std::max({voxel.x1 - voxel.x0, voxel.y1 - voxel.y0, voxel.z1 - voxel.z0});
+  if (!(half < 1000.0)) {
+    throw std::invalid_argument("voxel features: the voxel is more than 2 km across");
+  }
+  return detail::GridCoordinate(half) + 2;  // + the rounding of the centre and of a point
 }
 
 // The median of the centred grid coordinates from the voxel's coordinates in ascending order:
@@ -199,11 +200,16 @@ void FeaturesOfPoints(const PointCloud& cloud, const VoxelPoints& in, int64_t cl
   const GridPoint centre = GridCentre(voxel);
   CentrePoints(cloud, in, centre, scratch.points);
   VoxelMoments m;
-  for (const GridPoint& d : scratch.points) m.AddPoint(d);
-  if (cloud.HasColour()) {
-    for (const uint32_t i : in.indices) {
-      m.AddColour(in.codes != nullptr ? in.codes[i] : EncodeColour(&cloud.rgb[3 * size_t{i}]));
-    }
+  m.AddPoints(scratch.points, GridBound(voxel));
+  if (cloud.HasColour() && in.codes != nullptr) {
+    m.AddColours(in.indices.size(),
+                 [&](size_t k) -> const ColourCode& { return in.codes[in.indices[k]]; });
+  } else if (cloud.HasColour()) {
+    scratch.codes.clear();
+    for (const uint32_t i : in.indices)
+      scratch.codes.push_back(EncodeColour(&cloud.rgb[3 * size_t{i}]));
+    m.AddColours(scratch.codes.size(),
+                 [&](size_t k) -> const ColourCode& { return scratch.codes[k]; });
   }
   FeaturesFromMoments(m, cloud_points, cloud.HasColour(), kAllFeatures, f.data());
   PointFeatures(scratch.points, CentredMean(m, GridPoint{}), Medians(in, centre, scratch),

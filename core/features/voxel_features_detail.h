@@ -36,6 +36,7 @@ struct VoxelScratch {
   std::vector<GridPoint> points;  // relative to the voxel centre
   std::vector<int64_t> values;    // one coordinate, for a median
   std::vector<int64_t> buffer;    // MedianOf's
+  std::vector<ColourCode> codes;  // the voxel's points', when the caller has none
 };
 
 // f3-f5 and f9 from a voxel's scatter matrix Σ (x − x̄)(x − x̄)ᵀ of n points, into f[2..4] and

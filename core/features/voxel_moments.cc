@@ -104,6 +104,41 @@ ColourCode EncodeColour(const uint8_t* rgb) {
           RedDifferenceCode(r, g, b)};
 }
 
+// The sums run in 64-bit integers held in registers, over chunks of points short enough that no
+// sum can overflow, and each chunk's go to the 128-bit totals.
+void VoxelMoments::AddPoints(std::span<const GridPoint> d, int64_t bound) {
+  const auto chunk = static_cast<size_t>(std::numeric_limits<int64_t>::max() / (bound * bound + 1));
+  for (size_t begin = 0; begin < d.size(); begin += chunk) {
+    const size_t end = std::min(d.size(), begin + chunk);
+    int64_t s0 = 0, s1 = 0, s2 = 0, c00 = 0, c01 = 0, c02 = 0, c11 = 0, c12 = 0, c22 = 0;
+    GridPoint l = lo, h = hi;
+    for (size_t k = begin; k < end; ++k) {
+      const int64_t x = d[k][0], y = d[k][1], z = d[k][2];
+      s0 += x;
+      s1 += y;
+      s2 += z;
+      c00 += x * x;
+      c01 += x * y;
+      c02 += x * z;
+      c11 += y * y;
+      c12 += y * z;
+      c22 += z * z;
+      for (size_t a = 0; a < 3; ++a) {
+        l[a] = std::min(l[a], d[k][a]);
+        h[a] = std::max(h[a], d[k][a]);
+      }
+    }
+    n += static_cast<int64_t>(end - begin);
+    sum[0] += s0;
+    sum[1] += s1;
+    sum[2] += s2;
+    const int64_t c[6] = {c00, c01, c02, c11, c12, c22};
+    for (size_t k = 0; k < 6; ++k) cross[k] += c[k];
+    lo = l;
+    hi = h;
+  }
+}
+
 std::array<double, 3> CentredMean(const VoxelMoments& m, const GridPoint& centre) {
   std::array<double, 3> mean;
   for (size_t a = 0; a < 3; ++a) {
@@ -193,15 +228,15 @@ void PointFeatures(std::span<const GridPoint> d, const std::array<double, 3>& me
   if (mask & FeatureBit(6)) {
     Int128 sum_fourth = 0;  // Σ ‖d − d̄‖⁴ in grid units⁴
     for (const GridPoint& p : d) {
-      const Int128 sq = std::llrint(squared_distance(p, mean));
-      sum_fourth += sq * sq;
+      const int64_t sq = RoundToInteger(squared_distance(p, mean));
+      sum_fourth += Int128{sq} * sq;
     }
     const double unit_fourth = kGridUnit * kGridUnit * kGridUnit * kGridUnit;
     f[6] = Ratio(static_cast<double>(sum_fourth) * unit_fourth, f[5]);  // as printed: no 1/n
   }
   if (mask & FeatureBit(7)) {
     int64_t sum = 0;
-    for (const GridPoint& p : d) sum += std::llrint(std::sqrt(squared_distance(p, median)));
+    for (const GridPoint& p : d) sum += RoundToInteger(std::sqrt(squared_distance(p, median)));
     f[7] = static_cast<double>(sum) * kGridUnit / static_cast<double>(d.size());
   }
 }

@@ -14,6 +14,9 @@
 #include <limits>
 #include <span>
 #include <vector>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace tessera {
 
@@ -35,7 +38,15 @@ __extension__ typedef __int128 Int128;  // GCC's; ISO C++ has no 128-bit integer
 // |v| < 2^43 m. A float's own rounding to nearest even gives the same integer (v · 2^20 is exact
 // in float), which is what the classifier's vector code uses.
 constexpr double kGridUnit = 0x1p-20;  // metres
-inline int64_t GridCoordinate(double v) { return std::llrint(v * 0x1p20); }
+// v rounded to the nearest integer, ties to even (the default rounding mode), inline.
+inline int64_t RoundToInteger(double v) {
+#if defined(__SSE2__)
+  return _mm_cvtsd_si64(_mm_set_sd(v));
+#else
+  return std::llrint(v);
+#endif
+}
+inline int64_t GridCoordinate(double v) { return RoundToInteger(v * 0x1p20); }
 using GridPoint = std::array<int64_t, 3>;
 
 // A point's colour as nine integers, value = offset + code / scale:
@@ -81,21 +92,31 @@ struct VoxelMoments {
   std::array<int64_t, kChannels> colour{};    // Σ code
   std::array<Int128, kChannels> colour_sq{};  // Σ code²
 
-  // q must be within 2^31 of the origin, so that a product fits 64 bits.
-  void AddPoint(const GridPoint& q) {
-    ++n;
-    size_t k = 0;
-    for (size_t a = 0; a < 3; ++a) {
-      sum[a] += q[a];
-      lo[a] = std::min(lo[a], q[a]);
-      hi[a] = std::max(hi[a], q[a]);
-      for (size_t b = a; b < 3; ++b) cross[k++] += q[a] * q[b];
-    }
-  }
-  void AddColour(const ColourCode& c) {
-    for (size_t ch = 0; ch < kChannels; ++ch) {
-      colour[ch] += c[ch];
-      colour_sq[ch] += int64_t{c[ch]} * c[ch];
+  // Adds the points `d` (each coordinate at most `bound` from the origin, bound < 2^30) and,
+  // unless null, their colour codes.
+  void AddPoints(std::span<const GridPoint> d, int64_t bound);
+  // Adds the colour codes code_of(0 ... count - 1), in 64-bit sums held in registers over
+  // chunks short enough that none can overflow.
+  template <typename CodeOf>
+  void AddColours(size_t count, CodeOf code_of) {
+    constexpr int64_t kLargest = int64_t{360} * 4096;  // of every code, H's
+    constexpr size_t kChunk = std::numeric_limits<int64_t>::max() / (kLargest * kLargest);
+    for (size_t first = 0; first < kChannels; first += 3) {  // three channels at a time
+      for (size_t begin = 0; begin < count; begin += kChunk) {
+        const size_t end = std::min(count, begin + kChunk);
+        int64_t s[3] = {0, 0, 0}, q[3] = {0, 0, 0};
+        for (size_t k = begin; k < end; ++k) {
+          const ColourCode& c = code_of(k);
+          for (size_t j = 0; j < 3; ++j) {
+            s[j] += c[first + j];
+            q[j] += int64_t{c[first + j]} * c[first + j];
+          }
+        }
+        for (size_t j = 0; j < 3; ++j) {
+          colour[first + j] += s[j];
+          colour_sq[first + j] += q[j];
+        }
+      }
     }
   }
 };
