@@ -6,7 +6,7 @@ target_sources(tessera_core PRIVATE
   model_features.cc
   model_from_json.cc
   point_binner.cc
-  set_sums.cc
+  list_sums.cc
   voxel_lookup.cc
 )
 target_link_libraries(tessera_core PRIVATE nlohmann_json::nlohmann_json)
@@ -14,7 +14,7 @@ target_link_libraries(tessera_core PRIVATE nlohmann_json::nlohmann_json)
 # (-Wpsabi).
 set_source_files_properties(colour_codes.cc TARGET_DIRECTORY tessera_core PROPERTIES
   COMPILE_OPTIONS "-Wno-psabi")
-# Its sums are of integers small enough to be exact in any order (set_sums.cc), which lets the
+# Its sums are of integers small enough to be exact in any order (list_sums.cc), which lets the
 # compiler add them several lanes at once.
-set_source_files_properties(set_sums.cc TARGET_DIRECTORY tessera_core PROPERTIES
+set_source_files_properties(list_sums.cc TARGET_DIRECTORY tessera_core PROPERTIES
   COMPILE_OPTIONS "-O3;-fassociative-math;-fno-signed-zeros;-fno-trapping-math")

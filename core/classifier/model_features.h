@@ -7,7 +7,7 @@
 // One pass over the cloud finds the z scaling factor; one crops it (in the same float
 // comparisons as CropToBox, on z scaled on the fly), gives each point the list of the used
 // voxels holding it and its grid coordinates (point_binner.h); each list then sums its points
-// (set_sums.h), and each voxel adds up the sums of the lists holding it. The sums are exact
+// (list_sums.h), and each voxel adds up the sums of the lists holding it. The sums are exact
 // integers (core/features/voxel_moments.h), so a voxel's sums equal the training side's summed
 // point by point. Only f7 and f8 need a voxel's points themselves (its lists' points).
 
@@ -15,8 +15,8 @@
 #include <span>
 #include <vector>
 
+#include "core/classifier/list_sums.h"
 #include "core/classifier/point_binner.h"
-#include "core/classifier/set_sums.h"
 #include "core/features/voxel_moments.h"
 
 namespace tessera {

@@ -1,11 +1,12 @@
 #pragma once
 
-// Exact sums over a voxel's points, from which every feature but f7 and f8 follows
-// (docs/features.md, Exact sums). Coordinates are taken on a grid of 2^-20 m and colours as
-// integer codes, so that every sum is a sum of integers: the same whatever the order or grouping
-// in which the points are added. That lets the real-time classifier add each point once into the
-// cell of the used voxels' faces it lies in and each voxel add up its cells, and still give the
-// training side's values bit for bit. Internal to core (core/features and core/classifier).
+// Exact sums over a voxel's points, from which every feature but f7 and f8 follows, and the
+// per-point passes of f7 and f8 (docs/features.md, Exact sums). Coordinates are taken on a grid
+// of 2^-20 m and colours as integer codes, so that every sum is a sum of integers: the same
+// whatever the order or grouping in which the points are added. That lets the real-time
+// classifier add each point once into the sums of its voxel list and each voxel add up its
+// lists' sums, and still give the training side's values bit for bit. Internal to core
+// (core/features and core/classifier).
 
 #include <algorithm>
 #include <array>
@@ -70,6 +71,7 @@ inline constexpr std::array<double, kChannels> kCodeScale = {1,   1,    1,    40
                                                              255, 1000, 1772, 1402};
 inline constexpr std::array<double, kChannels> kCodeOffset = {0, 0, 0, 0, 0, 0, 0, 128, 128};
 ColourCode EncodeColour(const uint8_t* rgb);
+constexpr int64_t kLargestColourCode = int64_t{360} * 4096;  // H's bound; the others' are lower
 // The H and S codes alone (EncodeColour's), for the classifier's vector code to be checked by.
 int32_t HueCode(int r, int g, int b);
 int32_t SaturationCode(int r, int g, int b);
@@ -92,15 +94,14 @@ struct VoxelMoments {
   std::array<int64_t, kChannels> colour{};    // Σ code
   std::array<Int128, kChannels> colour_sq{};  // Σ code²
 
-  // Adds the points `d` (each coordinate at most `bound` from the origin, bound < 2^30) and,
-  // unless null, their colour codes.
+  // Adds the points `d`, each coordinate at most `bound` from the origin (bound < 2^30), in 64-bit
+  // sums held in registers over chunks short enough that none can overflow.
   void AddPoints(std::span<const GridPoint> d, int64_t bound);
-  // Adds the colour codes code_of(0 ... count - 1), in 64-bit sums held in registers over
-  // chunks short enough that none can overflow.
+  // Adds the colour codes code_of(0 ... count - 1), in the same way.
   template <typename CodeOf>
   void AddColours(size_t count, CodeOf code_of) {
-    constexpr int64_t kLargest = int64_t{360} * 4096;  // of every code, H's
-    constexpr size_t kChunk = std::numeric_limits<int64_t>::max() / (kLargest * kLargest);
+    constexpr size_t kChunk =
+        std::numeric_limits<int64_t>::max() / (kLargestColourCode * kLargestColourCode);
     for (size_t first = 0; first < kChannels; first += 3) {  // three channels at a time
       for (size_t begin = 0; begin < count; begin += kChunk) {
         const size_t end = std::min(count, begin + kChunk);

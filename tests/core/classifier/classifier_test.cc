@@ -256,6 +256,15 @@ TEST(Classifier, RefusesCloudsWithTooFewColours) {
   EXPECT_THROW(classifier.Classify(cloud), std::invalid_argument);
 }
 
+// 3 million points: more than the lists' 64-bit sums take for the default B (2.6 million).
+TEST(Classifier, RefusesACloudTooLargeForItsSums) {
+  std::mt19937 rng(2);
+  Classifier classifier(RandomModel(rng, RandomCloud(rng, {}), true, 5));
+  PointCloud huge;
+  huge.xyz.assign(3 * size_t{3'000'000}, 0.5f);
+  EXPECT_THROW(classifier.Classify(huge), std::invalid_argument);
+}
+
 TEST(Classifier, RefusesAModelWithBadIndices) {
   std::mt19937 rng(1);
   AttributeModel model = RandomModel(rng, RandomCloud(rng, {}), true, 5);

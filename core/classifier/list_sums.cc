@@ -1,4 +1,4 @@
-#include "core/classifier/set_sums.h"
+#include "core/classifier/list_sums.h"
 
 #include <algorithm>
 #include <stdexcept>
@@ -122,8 +122,6 @@ TESSERA_KERNEL void SumHsvRun(const int32_t* h, const int32_t* s, const int32_t*
       out);
 }
 
-constexpr int64_t kLargestCode = int64_t{360} * 4096;  // of every colour code, H's
-
 int64_t AsInteger(double exact) { return static_cast<int64_t>(exact); }
 
 void AddChannels(const double* sums, int first, ListSums& out) {
@@ -222,7 +220,7 @@ void AddListSums(const ListSums& list, uint32_t groups, detail::VoxelMoments& m)
 }
 
 void ListSummer::Sum(const PointBinner& binner, const uint8_t* rgb, uint32_t groups) {
-  const int64_t largest = std::max(binner.grid_limit(), kLargestCode);
+  const int64_t largest = std::max(binner.grid_limit(), detail::kLargestColourCode);
   const int64_t largest_square = largest * largest;
   chunk_ = (int64_t{1} << 53) / largest_square;
   const int64_t most_points = std::numeric_limits<int64_t>::max() / largest_square;
