@@ -1,4 +1,5 @@
 // features: the 30 voxel features of one voxel of a PCD cloud, as given (no scaling or crop).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -32,6 +33,11 @@ VoxelBounds ParseVoxel(const std::string& text) {
   const VoxelBounds voxel{v[0], v[1], v[2], v[3], v[4], v[5]};
   if (voxel.x1 <= voxel.x0 || voxel.y1 <= voxel.y0 || voxel.z1 <= voxel.z0) {
     throw InputError("--voxel", "'" + text + "' has an upper bound not above its lower one");
+  }
+  if (std::max({voxel.x1 - voxel.x0, voxel.y1 - voxel.y0, voxel.z1 - voxel.z0}) > kMaxVoxelSide) {
+    throw InputError("--voxel", "'" + text + "' is more than " +
+                                    std::to_string(static_cast<int>(kMaxVoxelSide)) +
+                                    " m across (docs/features.md, Exact sums)");
   }
   return voxel;
 }

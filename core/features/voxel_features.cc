@@ -44,7 +44,7 @@ void CentrePoints(const PointCloud& cloud, const VoxelPoints& in, const GridPoin
 int64_t GridBound(const VoxelBounds& voxel) {
   const double half =
       0.5 * std::max({voxel.x1 - voxel.x0, voxel.y1 - voxel.y0, voxel.z1 - voxel.z0});
-  if (!(half < 1000.0)) {
+  if (!(2 * half <= kMaxVoxelSide)) {
     throw std::invalid_argument("voxel features: the voxel is more than 2 km across");
   }
   return detail::GridCoordinate(half) + 2;  // + the rounding of the centre and of a point

@@ -16,6 +16,9 @@ namespace tessera {
 constexpr int kFeatureCount = 30;
 // A voxel has features only with at least this many points (paper, Sec. III-D).
 constexpr int kMinVoxelPoints = 4;
+// The longest voxel side the features take (metres): the points must stay within 1 km of its
+// centre on the 2^-20 m grid of the sums (docs/features.md, Exact sums).
+constexpr double kMaxVoxelSide = 2000.0;
 
 // Feature i + 1 of the paper (f1 ... f30) is element i. A missing value is quiet NaN: every
 // feature of a voxel with fewer than kMinVoxelPoints points, the colour features of a cloud

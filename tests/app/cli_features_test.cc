@@ -95,6 +95,7 @@ TEST_F(CliFeatures, BadInputIsOneLine) {
   ExpectInputError(Features("--voxel 0,0,0,1,1,1,"), "--voxel");
   ExpectInputError(Features("--voxel 1,0,0,1,1,1"), "--voxel");
   ExpectInputError(Features("--voxel 0,0,0,1,1,nan"), "--voxel");
+  ExpectInputError(Features("--voxel -1500,0,0,1500,1,1"), "--voxel");  // beyond the grid's range
   ExpectInputError(Features(""), "--voxel");
   ExpectInputError(
       RunTessera("features '" + (dir_ / "none.pcd").string() + "' --voxel 0,0,0,1,1,1"),
