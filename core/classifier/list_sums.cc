@@ -222,7 +222,7 @@ void AddListSums(const ListSums& list, uint32_t groups, detail::VoxelMoments& m)
 void ListSummer::Sum(const PointBinner& binner, const uint8_t* rgb, uint32_t groups) {
   const int64_t largest = std::max(binner.grid_limit(), detail::kLargestColourCode);
   const int64_t largest_square = largest * largest;
-  chunk_ = (int64_t{1} << 53) / largest_square;
+  const auto chunk = static_cast<size_t>((int64_t{1} << 53) / largest_square);
   const int64_t most_points = std::numeric_limits<int64_t>::max() / largest_square;
   if (static_cast<int64_t>(binner.sets().size()) > most_points) {
     throw std::invalid_argument("Classify: more than " + std::to_string(most_points) +
@@ -234,7 +234,7 @@ void ListSummer::Sum(const PointBinner& binner, const uint8_t* rgb, uint32_t gro
     EncodeHueSaturation(rgb_.data(), n, hue_.data(), saturation_.data());
   }
   SumLists({x_.data(), y_.data(), z_.data(), rgb_.data(), hue_.data(), saturation_.data()}, groups,
-           start_.data(), filled_, static_cast<size_t>(chunk_), sums_.data());
+           start_.data(), filled_, chunk, sums_.data());
 }
 
 // A counting sort by list. Neighbouring points mostly share a list, so counting them in one

@@ -65,7 +65,6 @@ class ListSummer {
   // The points' grid coordinates and colours (packed R | G << 8 | B << 16) and H and S codes,
   // grouped by list.
   std::vector<int32_t> x_, y_, z_, rgb_, hue_, saturation_;
-  int64_t chunk_ = 0;  // points summed in doubles before their sums go to 64-bit integers
 };
 
 }  // namespace tessera

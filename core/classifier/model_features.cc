@@ -12,8 +12,8 @@ ModelFeatures::ModelFeatures(const TessellationOptions& box, const std::vector<V
                              std::vector<FeatureMask> masks, int min_points)
     : binner_(box, voxels), masks_(std::move(masks)), min_points_(min_points) {
   for (const FeatureMask m : masks_) {
-    model_mask_ |= m;
     groups_.push_back(SumGroupsOf(m));
+    model_groups_ |= groups_.back();
   }
   for (const VoxelBounds& v : voxels) centres_.push_back(detail::GridCentre(v));
   moments_.resize(voxels.size());
@@ -34,8 +34,8 @@ ModelFeatures::ModelFeatures(const TessellationOptions& box, const std::vector<V
 void ModelFeatures::Compute(const ScaledCloudView& cloud, uint32_t count,
                             std::span<double> values) {
   binner_.Bin(cloud, count);
-  uint32_t groups = SumGroupsOf(model_mask_);
-  if (cloud.rgb == nullptr) groups &= kGeometrySums | kExtentSums;
+  const uint32_t groups =
+      cloud.rgb != nullptr ? model_groups_ : model_groups_ & (kGeometrySums | kExtentSums);
   summer_.Sum(binner_, cloud.rgb, groups);
   SumVoxels(groups);
   size_t pointed = 0;
@@ -67,7 +67,7 @@ void ModelFeatures::PointFeatures(size_t k, const detail::VoxelMoments& m, doubl
   for (size_t a = 0; a < 3 && (masks_[v] & FeatureBit(7)); ++a) {
     median_buffer_.resize(points_.size());
     for (size_t i = 0; i < points_.size(); ++i) median_buffer_[i] = points_[i][a];
-    median[a] = detail::MedianOf(median_buffer_, select_buffer_);
+    median[a] = detail::MedianOf(median_buffer_);
   }
   detail::PointFeatures(points_, detail::CentredMean(m, c), median, masks_[v], f);
 }

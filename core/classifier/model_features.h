@@ -43,14 +43,14 @@ class ModelFeatures {
   std::vector<FeatureMask> masks_;
   std::vector<detail::GridPoint> centres_;
   std::vector<uint32_t> groups_;  // per voxel, the sums its features need (SumGroupsOf)
-  FeatureMask model_mask_ = 0;    // the union of masks_
+  uint32_t model_groups_ = 0;     // the union of groups_
   int min_points_ = 0;
   std::vector<detail::VoxelMoments> moments_;
   // The voxels reading f7 or f8, and for each the lists holding it (those of pointed_[k] are
   // pointed_lists_[pointed_begin_[k] ...]).
   std::vector<uint32_t> pointed_, pointed_begin_, pointed_lists_;
   std::vector<detail::GridPoint> points_;
-  std::vector<int64_t> median_buffer_, select_buffer_;
+  std::vector<int64_t> median_buffer_;
 };
 
 }  // namespace tessera

@@ -70,7 +70,7 @@ std::array<double, 3> Medians(const VoxelPoints& in, const GridPoint& centre, Vo
     }
     s.values.resize(s.points.size());
     for (size_t k = 0; k < s.points.size(); ++k) s.values[k] = s.points[k][a];
-    median[a] = detail::MedianOf(s.values, s.buffer);
+    median[a] = detail::MedianOf(s.values);
   }
   return median;
 }

@@ -35,7 +35,6 @@ struct VoxelPoints {
 struct VoxelScratch {
   std::vector<GridPoint> points;  // relative to the voxel centre
   std::vector<int64_t> values;    // one coordinate, for a median
-  std::vector<int64_t> buffer;    // MedianOf's
   std::vector<ColourCode> codes;  // the voxel's points', when the caller has none
 };
 

@@ -208,11 +208,10 @@ std::array<int64_t, 2> RanksOf(std::vector<int64_t>& work, size_t first) {
   return {work[first], work[std::min(first + 1, n - 1)]};
 }
 
-double MedianOf(std::span<const int64_t> values, std::vector<int64_t>& buffer) {
+double MedianOf(std::vector<int64_t>& values) {
   const size_t mid = values.size() / 2;
-  buffer.assign(values.begin(), values.end());
-  if (values.size() % 2 == 1) return static_cast<double>(RanksOf(buffer, mid)[0]);
-  const std::array<int64_t, 2> middle = RanksOf(buffer, mid - 1);
+  if (values.size() % 2 == 1) return static_cast<double>(RanksOf(values, mid)[0]);
+  const std::array<int64_t, 2> middle = RanksOf(values, mid - 1);
   return 0.5 * (static_cast<double>(middle[0]) + static_cast<double>(middle[1]));
 }
 

@@ -131,9 +131,9 @@ std::array<double, 3> CentredMean(const VoxelMoments& m, const GridPoint& centre
 void FeaturesFromMoments(const VoxelMoments& m, int64_t cloud_points, bool colour, FeatureMask mask,
                          double* f);
 
-// A median of f8, of one axis' values (at least one), the mean of the middle two for an even
-// count: an exact half of an integer. `buffer` is scratch.
-double MedianOf(std::span<const int64_t> values, std::vector<int64_t>& buffer);
+// A median of f8, of one axis' values (at least one; reordered), the mean of the middle two for
+// an even count: an exact half of an integer.
+double MedianOf(std::vector<int64_t>& values);
 
 // f7 (which needs f6 in f[5]) and f8 of `mask`, from the points `d` relative to the voxel
 // centre (within 2^30 grid units of it), in any order, their mean relative to it and their

@@ -283,7 +283,6 @@ TEST(VoxelFeatures, ColourCodesRoundTheConversionsOfEveryColour) {
 // counts, below and above the size where it starts counting.
 TEST(VoxelFeatures, MedianOfEqualsTheSortedMiddle) {
   std::mt19937 rng(3);
-  std::vector<int64_t> buffer;
   for (int round = 0; round < 400; ++round) {
     const size_t n = 1 + rng() % (round < 200 ? 300 : 5000);
     std::vector<int64_t> values(n);
@@ -309,7 +308,7 @@ TEST(VoxelFeatures, MedianOfEqualsTheSortedMiddle) {
         n % 2 == 1
             ? static_cast<double>(sorted[n / 2])
             : 0.5 * (static_cast<double>(sorted[n / 2 - 1]) + static_cast<double>(sorted[n / 2]));
-    ASSERT_EQ(detail::MedianOf(values, buffer), want) << "round " << round << " n " << n;
+    ASSERT_EQ(detail::MedianOf(values), want) << "round " << round << " n " << n;
   }
 }
 
