@@ -55,6 +55,7 @@ TesseraRecordingHeader HeaderOf(const synth::RecordingScene& scene,
   header.intrinsics = scene.Sensor().intrinsics;
   header.camera_to_world = scene.CameraPose();
   header.sequence_kind = scene.Plan().sequence_kind;
+  header.objects = synth::SceneObjectsOf(scene.Layout());
   for (size_t slot = 0; slot < scene.Plan().persons.size(); ++slot) {
     const synth::PersonSpec& p = scene.Person(slot);
     header.persons.push_back({p.code, p.subject, p.attributes});

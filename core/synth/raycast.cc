@@ -223,11 +223,22 @@ IdealImage RenderIdeal(const Intrinsics& intrinsics, const CameraToWorld& camera
 
 int64_t UnoccludedPixelCount(const Intrinsics& intrinsics, const CameraToWorld& camera_to_world,
                              const PrimitiveList& primitives, uint16_t instance, double margin) {
+  return UnoccludedCoverageOf(intrinsics, camera_to_world, primitives, instance, margin).pixels;
+}
+
+bool IsHeadPart(Part part) {
+  return part == Part::kHead || part == Part::kHair || part == Part::kAccessory;
+}
+
+UnoccludedCoverage UnoccludedCoverageOf(const Intrinsics& intrinsics,
+                                        const CameraToWorld& camera_to_world,
+                                        const PrimitiveList& primitives, uint16_t instance,
+                                        double margin) {
   PrimitiveList own;
   for (const Primitive& p : primitives) {
     if (p.instance == instance) own.push_back(p);
   }
-  if (own.empty()) return 0;
+  if (own.empty()) return {};
   const int extra_u = static_cast<int>(std::lround(std::max(0.0, margin) * intrinsics.width));
   const int extra_v = static_cast<int>(std::lround(std::max(0.0, margin) * intrinsics.height));
   Intrinsics wide = intrinsics;
@@ -238,8 +249,13 @@ int64_t UnoccludedPixelCount(const Intrinsics& intrinsics, const CameraToWorld& 
   thread_local DepthBuffer buffer;
   buffer.Reset(wide.width, wide.height);
   Render(wide, detail::ToCamera(own, detail::WorldToCamera(camera_to_world)), buffer);
-  return std::count_if(buffer.code.begin(), buffer.code.end(),
-                       [](int32_t code) { return code != detail::kNoCode; });
+  UnoccludedCoverage coverage;
+  for (const int32_t code : buffer.code) {
+    if (code == detail::kNoCode) continue;
+    ++coverage.pixels;
+    if (IsHeadPart(own[static_cast<size_t>(code >> 3)].part)) ++coverage.head_pixels;
+  }
+  return coverage;
 }
 
 }  // namespace tessera::synth

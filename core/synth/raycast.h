@@ -31,4 +31,17 @@ int64_t UnoccludedPixelCount(const Intrinsics& intrinsics, const CameraToWorld& 
                              const PrimitiveList& primitives, uint16_t instance,
                              double margin = 0.5);
 
+// The same count, and of it the pixels of the head (head, hair and accessories).
+struct UnoccludedCoverage {
+  int64_t pixels = 0;
+  int64_t head_pixels = 0;
+};
+UnoccludedCoverage UnoccludedCoverageOf(const Intrinsics& intrinsics,
+                                        const CameraToWorld& camera_to_world,
+                                        const PrimitiveList& primitives, uint16_t instance,
+                                        double margin = 0.5);
+
+// Head parts, as UnoccludedCoverage counts them.
+bool IsHeadPart(Part part);
+
 }  // namespace tessera::synth

@@ -268,6 +268,68 @@ PrimitiveList BuildRoom(const Room& room) {
   return out;
 }
 
+namespace {
+
+// The highest point of a primitive (the extent of the rotated shape along z; for a cone the rim
+// of its higher cap disc).
+double TopOf(const Primitive& p) {
+  switch (p.shape) {
+    case Shape::kBox:
+      return p.centre.z() + p.rotation.row(2).cwiseAbs().dot(p.radii);
+    case Shape::kEllipsoid:
+      return p.centre.z() + p.rotation.row(2).cwiseProduct(p.radii.transpose()).norm();
+    case Shape::kRoundCone:
+      return std::max(p.p0.z() + p.r0, p.p1.z() + p.r1);
+    case Shape::kCone: {
+      const Eigen::Vector3d axis = (p.p1 - p.p0).normalized();
+      const double tilt = std::sqrt(std::max(0.0, 1.0 - axis.z() * axis.z()));
+      return std::max(p.p0.z() + p.r0 * tilt, p.p1.z() + p.r1 * tilt);
+    }
+  }
+  return 0.0;
+}
+
+}  // namespace
+
+const char* PropKindName(PropKind kind) {
+  switch (kind) {
+    case PropKind::kChair:
+      return "chair";
+    case PropKind::kTable:
+      return "table";
+    case PropKind::kSofa:
+      return "sofa";
+    case PropKind::kShelf:
+      return "shelf";
+    case PropKind::kCabinet:
+      return "cabinet";
+    case PropKind::kCoatStand:
+      return "coat_stand";
+    case PropKind::kPlant:
+      return "plant";
+    case PropKind::kMannequin:
+      return "mannequin";
+    case PropKind::kDoll:
+      return "doll";
+  }
+  return "unknown";
+}
+
+std::vector<SceneObject> SceneObjectsOf(const Room& room) {
+  std::vector<SceneObject> out;
+  for (const Prop& p : room.props) {
+    SceneObject o;
+    o.kind = PropKindName(p.kind);
+    o.position = p.position;
+    o.half_extent = internal::PropHalfExtents(p);
+    o.yaw_deg = p.yaw_rad * 180.0 / kPi;
+    for (const Primitive& primitive : internal::BuildProp(p))
+      o.height = std::max(o.height, TopOf(primitive));
+    out.push_back(o);
+  }
+  return out;
+}
+
 std::vector<Seat> RoomSeats(const Room& room) {
   std::vector<Seat> seats;
   for (const Prop& p : room.props) {

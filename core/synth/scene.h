@@ -6,6 +6,7 @@
 
 #include "core/synth/primitives.h"
 #include "core/synth/random.h"
+#include "core/types/ground_truth.h"
 
 namespace tessera::synth {
 
@@ -65,5 +66,10 @@ std::vector<Seat> RoomSeats(const Room& room);
 // Signed horizontal distance from `point` to the prop's footprint (negative inside), for keeping
 // walkers out of furniture.
 double FootprintDistance(const Prop& prop, const Eigen::Vector2d& point);
+
+// The room's props as the ground truth lists them (recording.json's `objects`): kind name,
+// footprint, and the height of their highest point.
+std::vector<SceneObject> SceneObjectsOf(const Room& room);
+const char* PropKindName(PropKind kind);
 
 }  // namespace tessera::synth

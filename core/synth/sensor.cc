@@ -37,7 +37,9 @@ SensorSpec KinectV1() {
   s.name = "kinect_v1";
   s.intrinsics = CentredIntrinsics(640, 480, 525.0);
   s.min_range = 0.5;
-  s.max_range = 4.5;
+  // Specified for 0.8-4 m, but OpenNI reports depth out to 8-10 m, coarsely quantised (0.2 m steps
+  // at 8 m): a room's back wall and the people before it are in the frame.
+  s.max_range = 8.0;
   s.lateral_sigma_px = 0.8;
   // z = f b / d with disparity d measured in 1/8 pixel: dz = z^2 / (f b) * (1/8), so the step
   // per metre^2 is 1 / (8 * 525 * 0.075 m) = 3.17e-3 m^-1 (3.2 mm at 1 m, 5 cm at 4 m).

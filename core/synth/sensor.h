@@ -29,7 +29,7 @@ struct SensorSpec {
 
 // Kinect v2 (time of flight): 512x424, fx ~ 365, depth reported 0.5-8 m (specified to 4.5 m).
 SensorSpec KinectV2();
-// Kinect v1 (structured light): 640x480, f = 525, 0.5-4.5 m, disparity quantisation.
+// Kinect v1 (structured light): 640x480, f = 525, depth reported 0.5-8 m, disparity quantisation.
 SensorSpec KinectV1();
 
 // Where the sensor is: height above the floor, pitch (positive = looking down) and roll. Its heading

@@ -92,6 +92,53 @@ std::optional<Eigen::Vector2d> ProjectToPixel(const Eigen::Vector3d& world,
   return pixel;
 }
 
+double Share(int64_t part, int64_t whole) {
+  return whole > 0 ? std::min(1.0, static_cast<double>(part) / static_cast<double>(whole)) : 0.0;
+}
+
+int64_t VisibleHeadPixels(const IdealImage& ideal, const PrimitiveList& primitives,
+                          uint16_t instance) {
+  int64_t n = 0;
+  for (int v = 0; v < ideal.primitive.rows; ++v) {
+    const int32_t* index = ideal.primitive.ptr<int32_t>(v);
+    for (int u = 0; u < ideal.primitive.cols; ++u) {
+      if (index[u] < 0) continue;
+      const Primitive& p = primitives[static_cast<size_t>(index[u])];
+      n += p.instance == instance && IsHeadPart(p.part);
+    }
+  }
+  return n;
+}
+
+// A hand is seen when a pixel within 3 of its projection shows this person's hand at about the
+// hand's depth (a hand behind the body projects onto the body).
+bool HandSeen(const IdealImage& ideal, const PrimitiveList& primitives, uint16_t instance,
+              const Eigen::Vector2d& pixel, const Eigen::Vector3d& world) {
+  const Eigen::Vector3d camera = ideal.camera_to_world.topLeftCorner<3, 3>().transpose() *
+                                 (world - ideal.camera_to_world.topRightCorner<3, 1>());
+  const int u0 = static_cast<int>(std::lround(pixel.x()));
+  const int v0 = static_cast<int>(std::lround(pixel.y()));
+  for (int v = std::max(0, v0 - 3); v <= std::min(ideal.primitive.rows - 1, v0 + 3); ++v) {
+    for (int u = std::max(0, u0 - 3); u <= std::min(ideal.primitive.cols - 1, u0 + 3); ++u) {
+      const int32_t index = ideal.primitive.at<int32_t>(v, u);
+      if (index < 0) continue;
+      const Primitive& p = primitives[static_cast<size_t>(index)];
+      if (p.instance == instance && p.part == Part::kHand &&
+          std::abs(double{ideal.depth.at<float>(v, u)} - camera.z()) < 0.1)
+        return true;
+    }
+  }
+  return false;
+}
+
+// Standing, walking, sitting or bending, from the pose the motion planner gave.
+const char* PostureOf(const BodyPose& pose) {
+  if (pose.sit >= 0.5) return "sitting";
+  if (pose.bend >= Radians(30.0)) return "bending";
+  if (pose.stride >= 0.2) return "walking";
+  return "standing";
+}
+
 }  // namespace
 
 std::vector<RecordingPlan> PlanRecordings(const SynthConfig& config,
@@ -141,7 +188,8 @@ RecordingScene::RecordingScene(const RecordingPlan& plan, const std::vector<Pers
   RoomOptions room_options;
   room_options.home = plan.srl_sequence == 0;
   room_options.distractors = room_options.home ? config.home.distractors : config.distractors;
-  const Room room = DrawRoom(room_options, rng);
+  layout_ = DrawRoom(room_options, rng);
+  const Room& room = layout_;
   room_ = BuildRoom(room);
   const View view{sensor_.intrinsics, camera_to_world_};
   if (plan.srl_sequence > 0) {
@@ -202,10 +250,12 @@ PersonObservation RecordingScene::Observe(size_t slot, const BodyPose& pose, con
   half.fy /= 2.0;
   half.cx = (half.cx - 0.5) / 2.0;  // a half-resolution pixel centre lies between two full ones
   half.cy = (half.cy - 0.5) / 2.0;
-  const int64_t whole = 4 * UnoccludedPixelCount(half, camera_to_world_, primitives, instance);
-  observation.visible_fraction =
-      whole > 0 ? std::min(1.0, static_cast<double>(visible_pixels) / static_cast<double>(whole))
-                : 0.0;
+  const UnoccludedCoverage whole =
+      UnoccludedCoverageOf(half, camera_to_world_, primitives, instance);
+  observation.visible_fraction = Share(visible_pixels, 4 * whole.pixels);
+  observation.head_visible_fraction =
+      Share(VisibleHeadPixels(ideal, primitives, instance), 4 * whole.head_pixels);
+  observation.posture = PostureOf(pose);
   // Distance and bearing of the noiseless visible points, as DESIGN.md defines them.
   const Eigen::Vector2d median = MedianXY(PersonPointsWorld(
       ideal.depth, cv::Mat(), ideal.instance, instance, sensor_.intrinsics, camera_to_world_));
@@ -220,8 +270,10 @@ PersonObservation RecordingScene::Observe(size_t slot, const BodyPose& pose, con
     Hand h;
     h.side = hand.side;
     h.world = hand.world;
+    h.visible = false;
     if (auto pixel = ProjectToPixel(hand.world, camera_to_world_, sensor_.intrinsics)) {
       h.pixel = *pixel;
+      h.visible = HandSeen(ideal, primitives, instance, *pixel, hand.world);
     }
     observation.hands.push_back(std::move(h));
   }

@@ -49,6 +49,7 @@ class RecordingScene {
   const SensorSpec& Sensor() const { return sensor_; }
   const SensorMount& Mount() const { return mount_; }
   const CameraToWorld& CameraPose() const { return camera_to_world_; }
+  const Room& Layout() const { return layout_; }
   int Frames() const { return plan_.timing.frames; }
   const PersonSpec& Person(size_t slot) const {
     return population_[static_cast<size_t>(plan_.persons[slot])];
@@ -70,6 +71,7 @@ class RecordingScene {
   SensorMount mount_;
   CameraToWorld camera_to_world_;
   Lighting lighting_;
+  Room layout_;
   PrimitiveList room_;
   std::vector<std::vector<BodyPose>> poses_;  // [slot][frame]
 };

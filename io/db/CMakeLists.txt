@@ -4,6 +4,7 @@ set(TESSERA_MIGRATIONS
   ${CMAKE_SOURCE_DIR}/schemas/migrations/0002_indexes_vote_history.sql
   ${CMAKE_SOURCE_DIR}/schemas/migrations/0003_mask_value.sql
   ${CMAKE_SOURCE_DIR}/schemas/migrations/0004_experiment_cells.sql
+  ${CMAKE_SOURCE_DIR}/schemas/migrations/0005_detector.sql
 )
 tessera_embed_text(TARGET tessera_migrations_sql OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/migrations_sql.cc
                    NAMESPACE tessera::migrations FILES ${TESSERA_MIGRATIONS})

@@ -119,6 +119,9 @@ DetectionRow ReadDetection(const sqlite::Statement& row) {
   observation.orientation_deg = row.OptDouble(19);
   detection.score = row.OptDouble(20);
   if (const auto value = row.OptInt(21)) detection.mask_value = static_cast<int>(*value);
+  observation.posture = row.Text(22);
+  observation.head_visible_fraction = row.OptDouble(23);
+  detection.silhouette = row.Blob(24);
   return detection;
 }
 
@@ -126,7 +129,7 @@ void ReadHands(sqlite3* db, int64_t frame_id, std::vector<DetectionRow>& detecti
   std::unordered_map<int64_t, DetectionRow*> by_id;
   for (DetectionRow& detection : detections) by_id.emplace(detection.id, &detection);
   sqlite::Statement select(db, R"sql(
-    SELECT h.detection_id, h.side, h.x, h.y, h.z, h.u, h.v FROM hands h
+    SELECT h.detection_id, h.side, h.x, h.y, h.z, h.u, h.v, h.visible, h.confidence FROM hands h
     JOIN detections d ON d.id = h.detection_id WHERE d.frame_id = ?1 ORDER BY h.id)sql");
   select.Bind(1, frame_id);
   while (select.Step()) {
@@ -134,6 +137,8 @@ void ReadHands(sqlite3* db, int64_t frame_id, std::vector<DetectionRow>& detecti
     hand.side = select.Text(1);
     hand.world = ReadPoint(select, 2);
     if (!select.IsNull(5)) hand.pixel = Eigen::Vector2d(select.Double(5), select.Double(6));
+    if (const auto visible = select.OptInt(7)) hand.visible = *visible != 0;
+    hand.confidence = select.OptDouble(8);
     by_id.at(select.Int(0))->observation.hands.push_back(std::move(hand));
   }
 }
@@ -163,7 +168,7 @@ std::vector<DetectionRow> ProjectDatabase::Detections(int64_t frame_id) const {
     SELECT d.id, d.frame_id, d.source, p.code, t.name, d.coordinates, d.box_x0, d.box_y0,
            d.box_x1, d.box_y1, d.head_x, d.head_y, d.head_z, d.centroid_x, d.centroid_y,
            d.centroid_z, d.visible_fraction, d.distance, d.bearing_deg, d.orientation_deg, d.score,
-           d.mask_value
+           d.mask_value, d.posture, d.head_visible_fraction, d.silhouette
     FROM detections d
     LEFT JOIN persons p ON p.id = d.person_id
     LEFT JOIN tracks t ON t.id = d.track_id

@@ -159,6 +159,8 @@ struct DetectionRow {
   std::optional<double> bearing_deg;
   std::optional<double> score;
   std::optional<int> mask_value;  // the person's value in the frame's instance mask, when known
+  // Detector detections: the silhouette M, run-length encoded (detection::EncodeRunLength).
+  std::vector<uint8_t> silhouette;
 };
 
 struct FrameFilter {

@@ -1,5 +1,6 @@
 #include "io/db/recording_writer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -81,6 +82,12 @@ void ValidateFrames(const RecordingIndex& index) {
         throw InputError(index.root, "frame " + std::to_string(entry.index) +
                                          " has a box with its corners swapped");
       }
+      if (!observation.posture.empty() &&
+          std::find(std::begin(kPostures), std::end(kPostures), observation.posture) ==
+              std::end(kPostures)) {
+        throw InputError(index.root, "posture '" + observation.posture + "' is not one of " +
+                                         "standing, walking, sitting, bending");
+      }
       for (const Hand& hand : observation.hands) {
         if (hand.side != "" && hand.side != "left" && hand.side != "right") {
           throw InputError(index.root, "hand side '" + hand.side + "' is not left or right");
@@ -133,18 +140,20 @@ RecordingWriter::RecordingWriter(sqlite3* db, const RecordingIndex& index,
         INSERT INTO detections (frame_id, source, person_id, track_id, coordinates,
                                 box_x0, box_y0, box_x1, box_y1, head_x, head_y, head_z,
                                 centroid_x, centroid_y, centroid_z, visible_fraction, distance,
-                                bearing_deg, orientation_deg, score, mask_value)
+                                bearing_deg, orientation_deg, score, mask_value, posture,
+                                head_visible_fraction)
         VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18,
-                ?19, ?20, ?21))sql"),
+                ?19, ?20, ?21, ?22, ?23))sql"),
       insert_hand_(db,
-                   "INSERT INTO hands (detection_id, side, x, y, z, u, v) "
-                   "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)") {}
+                   "INSERT INTO hands (detection_id, side, x, y, z, u, v, visible) "
+                   "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)") {}
 
 int64_t RecordingWriter::Store() {
   RefuseReimport();
   recording_id_ = InsertRecording();
   ResolveDeclaredPersons();
   for (const FrameEntry& entry : index_.frames) InsertFrame(entry);
+  InsertSceneObjects();
   InsertLabels();
   InsertTrueAttributes();
   return recording_id_;
@@ -344,6 +353,9 @@ void RecordingWriter::InsertDetection(int64_t frame_id, const PersonObservation&
       .Bind(19, Finite(observation.orientation_deg))
       .Bind(20, std::nullopt)
       .Bind(21, frame_has_mask ? MaskValue(observation.person_code) : std::nullopt)
+      .Bind(22, observation.posture.empty() ? std::nullopt
+                                            : std::optional<std::string>(observation.posture))
+      .Bind(23, Finite(observation.head_visible_fraction))
       .Run();
   InsertHands(sqlite::LastInsertId(db_), observation.hands);
 }
@@ -353,7 +365,25 @@ void RecordingWriter::InsertHands(int64_t detection_id, const std::vector<Hand>&
     insert_hand_.Bind(1, detection_id).Bind(2, hand.side);
     BindPoint(insert_hand_, 3, hand.world);
     if (hand.pixel) insert_hand_.Bind(6, hand.pixel->x()).Bind(7, hand.pixel->y());
+    if (hand.visible) insert_hand_.Bind(8, *hand.visible ? 1 : 0);
     insert_hand_.Run();
+  }
+}
+
+void RecordingWriter::InsertSceneObjects() {
+  sqlite::Statement insert(db_, R"sql(
+    INSERT INTO scene_objects (recording_id, kind, x, y, half_x, half_y, yaw_deg, height)
+    VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8))sql");
+  for (const SceneObject& o : index_.objects) {
+    insert.Bind(1, recording_id_)
+        .Bind(2, o.kind)
+        .Bind(3, o.position.x())
+        .Bind(4, o.position.y())
+        .Bind(5, o.half_extent.x())
+        .Bind(6, o.half_extent.y())
+        .Bind(7, o.yaw_deg)
+        .Bind(8, o.height)
+        .Run();
   }
 }
 

@@ -41,6 +41,7 @@ class RecordingWriter {
   void InsertDetection(int64_t frame_id, const PersonObservation& given, bool frame_has_mask);
   std::optional<int> MaskValue(const std::string& raw_code) const;
   void InsertHands(int64_t detection_id, const std::vector<Hand>& hands);
+  void InsertSceneObjects();
   void InsertLabels();
   void InsertTrueAttributes();
   int64_t AttributeId(const std::string& name);

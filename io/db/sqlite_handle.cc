@@ -134,6 +134,13 @@ Statement& Statement::Bind(int index, std::string_view value) {
   return *this;
 }
 
+Statement& Statement::BindBlob(int index, const std::vector<uint8_t>& value) {
+  if (value.empty()) return Bind(index, std::nullopt);
+  Check(db_, sqlite3_bind_blob(stmt_, index, value.data(), ToInt(value.size()), SQLITE_TRANSIENT),
+        "binding a parameter");
+  return *this;
+}
+
 Statement& Statement::Bind(int index, std::nullopt_t) {
   Check(db_, sqlite3_bind_null(stmt_, index), "binding a parameter");
   return *this;
@@ -171,6 +178,12 @@ std::string Statement::Text(int column) const {
   if (text == nullptr) return {};
   return std::string(reinterpret_cast<const char*>(text),
                      static_cast<size_t>(sqlite3_column_bytes(stmt_, column)));
+}
+
+std::vector<uint8_t> Statement::Blob(int column) const {
+  const auto* data = static_cast<const uint8_t*>(sqlite3_column_blob(stmt_, column));
+  if (data == nullptr) return {};
+  return std::vector<uint8_t>(data, data + sqlite3_column_bytes(stmt_, column));
 }
 
 std::optional<int64_t> Statement::OptInt(int column) const {

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 struct sqlite3;
 struct sqlite3_stmt;
@@ -65,6 +66,7 @@ class Statement {
   }
   Statement& Bind(int index, const char* value) { return Bind(index, std::string_view(value)); }
   Statement& Bind(int index, std::nullopt_t);
+  Statement& BindBlob(int index, const std::vector<uint8_t>& value);  // empty binds NULL
   template <typename T>
   Statement& Bind(int index, const std::optional<T>& value) {
     return value ? Bind(index, *value) : Bind(index, std::nullopt);
@@ -83,6 +85,7 @@ class Statement {
   std::string Text(int column) const;
   std::optional<int64_t> OptInt(int column) const;
   std::optional<double> OptDouble(int column) const;
+  std::vector<uint8_t> Blob(int column) const;  // empty for NULL
 
  private:
   sqlite3* db_ = nullptr;

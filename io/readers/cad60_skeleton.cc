@@ -104,7 +104,11 @@ std::optional<PersonObservation> ObservationOf(const Skeleton& skeleton, const s
   for (const auto& [joint, side] : hands) {
     const auto& position = skeleton.joints[joint];
     if (!position) continue;
-    person.hands.push_back(Hand{side, *position, Project(*position, k)});
+    Hand hand;
+    hand.side = side;
+    hand.world = *position;
+    hand.pixel = Project(*position, k);
+    person.hands.push_back(hand);
   }
   if (!person.box && !person.head_top_world && !person.centroid_world) return std::nullopt;
   return person;

@@ -100,6 +100,13 @@ std::optional<std::string> JsonFields::OptionalString(const char* key) const {
   return value.get<std::string>();
 }
 
+std::optional<bool> JsonFields::OptionalBool(const char* key) const {
+  if (!Has(key)) return std::nullopt;
+  const json& value = object_.at(key);
+  if (!value.is_boolean()) Fail(key, "must be true or false");
+  return value.get<bool>();
+}
+
 std::optional<Eigen::Vector3d> JsonFields::OptionalVector3(const char* key) const {
   if (!Has(key)) return std::nullopt;
   return NumbersOf<3>(*this, key, object_.at(key));

@@ -29,6 +29,7 @@ class JsonFields {
   long Integer(const char* key) const;
   std::string String(const char* key) const;  // non-empty
   std::optional<std::string> OptionalString(const char* key) const;
+  std::optional<bool> OptionalBool(const char* key) const;
   std::optional<Eigen::Vector3d> OptionalVector3(const char* key) const;
   std::optional<Eigen::Vector2d> OptionalVector2(const char* key) const;
   std::optional<PixelBox> OptionalBox(const char* key) const;

@@ -97,6 +97,7 @@ struct RecordingIndex {
   std::vector<TrueAttribute> true_attributes;
   std::vector<SplitList> split_lists;  // SRL: the official split lists found in the folder
   std::vector<FrameEntry> frames;
+  std::vector<SceneObject> objects;   // furniture and distractors (synthetic scenes)
   double depth_scale = 0.001;         // metres per unit of the depth images
   std::vector<std::string> warnings;  // things skipped that the user should hear of
 };

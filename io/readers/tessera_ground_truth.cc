@@ -1,5 +1,6 @@
 #include "io/readers/tessera_ground_truth.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <set>
 #include <string>
@@ -22,6 +23,7 @@ Hand HandOf(const JsonFields& fields) {
   }
   hand.world = fields.OptionalVector3("world");
   hand.pixel = fields.OptionalVector2("pixel");
+  hand.visible = fields.OptionalBool("visible");
   return hand;
 }
 
@@ -54,6 +56,15 @@ PersonObservation PersonOf(const JsonFields& fields, const RecordingIndex& index
       (*person.visible_fraction < 0.0 || *person.visible_fraction > 1.0)) {
     fields.Fail("visible_fraction", "must be between 0 and 1");
   }
+  person.head_visible_fraction = fields.OptionalNumber("head_visible_fraction");
+  if (person.head_visible_fraction &&
+      (*person.head_visible_fraction < 0.0 || *person.head_visible_fraction > 1.0)) {
+    fields.Fail("head_visible_fraction", "must be between 0 and 1");
+  }
+  person.posture = fields.OptionalString("posture").value_or("");
+  if (!person.posture.empty() &&
+      std::find(std::begin(kPostures), std::end(kPostures), person.posture) == std::end(kPostures))
+    fields.Fail("posture", "must be standing, walking, sitting or bending");
   person.distance = fields.OptionalNumber("distance");
   if (person.distance && *person.distance < 0.0) fields.Fail("distance", "must not be negative");
   person.orientation_deg = fields.OptionalNumber("orientation_deg");

@@ -128,6 +128,24 @@ void ReadPersons(const JsonFields& top, RecordingIndex& index) {
   }
 }
 
+void ReadObjects(const JsonFields& top, RecordingIndex& index) {
+  for (size_t i = 0; i < top.OptionalArray("objects").size(); ++i) {
+    const JsonFields object = top.Element("objects", i);
+    SceneObject o;
+    o.kind = object.String("kind");
+    const auto position = object.OptionalVector2("position");
+    const auto half = object.OptionalVector2("half_extent");
+    if (!position) object.Fail("position", "is required");
+    if (!half || half->minCoeff() < 0.0) object.Fail("half_extent", "must be two numbers >= 0");
+    o.position = *position;
+    o.half_extent = *half;
+    o.yaw_deg = object.OptionalNumber("yaw_deg").value_or(0.0);
+    o.height = object.Number("height");
+    if (o.height < 0.0) object.Fail("height", "must not be negative");
+    index.objects.push_back(o);
+  }
+}
+
 void ReadRecordingJson(const fs::path& file, const ReaderOptions& options, RecordingIndex& index) {
   const nlohmann::json document = ReadJsonFile(file);
   const JsonFields top(document, file.string(), "");
@@ -151,6 +169,7 @@ void ReadRecordingJson(const fs::path& file, const ReaderOptions& options, Recor
   index.depth_scale = 0.001;
   index.sequence_kind = top.OptionalString("sequence_kind").value_or("");
   ReadPersons(top, index);
+  ReadObjects(top, index);
 }
 
 }  // namespace

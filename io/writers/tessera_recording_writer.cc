@@ -42,6 +42,17 @@ json HeaderJson(const TesseraRecordingHeader& h) {
             {"depth_unit", "mm"},
             {"sequence_kind", h.sequence_kind},
             {"persons", persons}};
+  if (!h.objects.empty()) {
+    json objects = json::array();
+    for (const SceneObject& o : h.objects) {
+      objects.push_back({{"kind", o.kind},
+                         {"position", {o.position.x(), o.position.y()}},
+                         {"half_extent", {o.half_extent.x(), o.half_extent.y()}},
+                         {"yaw_deg", o.yaw_deg},
+                         {"height", o.height}});
+    }
+    j["objects"] = objects;
+  }
   if (h.camera_to_world) {
     json rows = json::array();
     for (int r = 0; r < 4; ++r) {
@@ -67,6 +78,8 @@ json ObservationJson(const TesseraRecordingHeader& h, const PersonObservation& o
   if (o.head_top_world) j["head_top"] = Vector(*o.head_top_world);
   if (o.centroid_world) j["centroid"] = Vector(*o.centroid_world);
   if (o.visible_fraction) j["visible_fraction"] = *o.visible_fraction;
+  if (o.head_visible_fraction) j["head_visible_fraction"] = *o.head_visible_fraction;
+  if (!o.posture.empty()) j["posture"] = o.posture;
   if (o.distance) j["distance"] = *o.distance;
   if (o.orientation_deg) j["orientation_deg"] = *o.orientation_deg;
   if (!o.hands.empty()) {
@@ -75,6 +88,7 @@ json ObservationJson(const TesseraRecordingHeader& h, const PersonObservation& o
       json jh = {{"side", hand.side}};
       if (hand.world) jh["world"] = Vector(*hand.world);
       if (hand.pixel) jh["pixel"] = {hand.pixel->x(), hand.pixel->y()};
+      if (hand.visible) jh["visible"] = *hand.visible;
       hands.push_back(jh);
     }
     j["hands"] = hands;

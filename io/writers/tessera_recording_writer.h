@@ -28,6 +28,7 @@ struct TesseraRecordingHeader {
   std::optional<CameraToWorld> camera_to_world;
   std::string sequence_kind;
   std::vector<TesseraPerson> persons;
+  std::vector<SceneObject> objects;  // furniture and distractors of a synthetic scene
 };
 
 // Writes a Tessera recording folder frame by frame. Everything goes to `<folder>.partial` and is

@@ -140,8 +140,10 @@ TEST(SensorModel, RangeLimitsAndNearClipping) {
     const Shot s = Take({Panel(z, Matte())});
     EXPECT_EQ(ValidShare(s.frame.depth, Everywhere(s.frame.depth)), 0.0) << z;
   }
-  const Shot v1_far = Take({Panel(4.8, Matte())}, KinectV1());  // the v1: 0.5-4.5 m
+  const Shot v1_far = Take({Panel(8.5, Matte())}, KinectV1());  // the v1 (OpenNI): 0.5-8 m
   EXPECT_EQ(ValidShare(v1_far.frame.depth, Everywhere(v1_far.frame.depth)), 0.0);
+  const Shot v1_wall = Take({Panel(5.5, Matte())}, KinectV1());  // beyond its 4 m specification
+  EXPECT_GT(ValidShare(v1_wall.frame.depth, Everywhere(v1_wall.frame.depth)), 0.9);
   const Shot ok = Take({Panel(0.7, Matte())});
   EXPECT_GT(ValidShare(ok.frame.depth, Everywhere(ok.frame.depth)), 0.95);
   // Something nearer than the minimum range: lost, while the wall behind it is measured.

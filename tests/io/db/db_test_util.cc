@@ -51,8 +51,11 @@ RecordingIndex MakeIndex(const std::filesystem::path& root, const std::string& d
       observation.head_top_world = Eigen::Vector3d(3.0, 1.0 + static_cast<double>(p), 1.8);
       observation.visible_fraction = 0.75;
       observation.orientation_deg = 90.0;
-      observation.hands.push_back(
-          {"left", Eigen::Vector3d(2.9, 1.2, 1.0), Eigen::Vector2d(50, 60)});
+      Hand hand;
+      hand.side = "left";
+      hand.world = Eigen::Vector3d(2.9, 1.2, 1.0);
+      hand.pixel = Eigen::Vector2d(50, 60);
+      observation.hands.push_back(hand);
       entry.persons.push_back(observation);
     }
     index.frames.push_back(entry);

@@ -54,11 +54,13 @@ TEST_F(SynthConfigTest, EverySampleConfigLoads) {
     const synth::SynthConfig config = ReadSynthConfig(entry.path());
     EXPECT_FALSE(config.dataset.empty());
     EXPECT_EQ(config.population.table.cells.size(), 18u);
-    EXPECT_EQ(config.sensor.name, "kinect_v2");
+    // The SRL data was recorded with a Kinect v2, the detector's home scenes with a v1.
+    EXPECT_EQ(config.sensor.name,
+              entry.path().filename() == "detect.json" ? "kinect_v1" : "kinect_v2");
     EXPECT_FALSE(synth::DrawPopulation(config.population, config.seed).empty());
     ++loaded;
   }
-  EXPECT_EQ(loaded, 4);
+  EXPECT_EQ(loaded, 5);
 }
 
 TEST_F(SynthConfigTest, SrlConfigHasThePapersSize) {

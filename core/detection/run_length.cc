@@ -1,0 +1,72 @@
+#include "core/detection/run_length.h"
+
+#include <stdexcept>
+
+namespace tessera::detection {
+namespace {
+
+void PutVarint(std::vector<uint8_t>& out, uint64_t value) {
+  while (value >= 0x80) {
+    out.push_back(static_cast<uint8_t>(value | 0x80));
+    value >>= 7;
+  }
+  out.push_back(static_cast<uint8_t>(value));
+}
+
+uint64_t GetVarint(const std::vector<uint8_t>& in, size_t& pos) {
+  uint64_t value = 0;
+  for (int shift = 0; shift < 64; shift += 7) {
+    if (pos >= in.size()) throw std::invalid_argument("run-length mask: truncated");
+    const uint8_t byte = in[pos++];
+    value |= static_cast<uint64_t>(byte & 0x7f) << shift;
+    if ((byte & 0x80) == 0) return value;
+  }
+  throw std::invalid_argument("run-length mask: a number is too long");
+}
+
+}  // namespace
+
+std::vector<uint8_t> EncodeRunLength(const cv::Mat& mask) {
+  if (mask.type() != CV_8UC1) throw std::invalid_argument("EncodeRunLength: mask is not CV_8UC1");
+  std::vector<uint8_t> out;
+  PutVarint(out, static_cast<uint64_t>(mask.cols));
+  PutVarint(out, static_cast<uint64_t>(mask.rows));
+  bool set = false;
+  uint64_t run = 0;
+  for (int v = 0; v < mask.rows; ++v) {
+    const uint8_t* row = mask.ptr<uint8_t>(v);
+    for (int u = 0; u < mask.cols; ++u) {
+      if ((row[u] != 0) != set) {
+        PutVarint(out, run);
+        set = !set;
+        run = 0;
+      }
+      ++run;
+    }
+  }
+  if (set) PutVarint(out, run);
+  return out;
+}
+
+cv::Mat DecodeRunLength(const std::vector<uint8_t>& encoded) {
+  size_t pos = 0;
+  const uint64_t width = GetVarint(encoded, pos);
+  const uint64_t height = GetVarint(encoded, pos);
+  if (width == 0 || height == 0 || width > 65535 || height > 65535)
+    throw std::invalid_argument("run-length mask: bad image size");
+  cv::Mat mask(static_cast<int>(height), static_cast<int>(width), CV_8UC1, cv::Scalar(0));
+  const uint64_t total = width * height;
+  uint64_t at = 0;
+  bool set = false;
+  uint8_t* data = mask.ptr<uint8_t>(0);
+  while (pos < encoded.size()) {
+    const uint64_t run = GetVarint(encoded, pos);
+    if (run > total - at) throw std::invalid_argument("run-length mask: runs beyond the image");
+    if (set) std::fill(data + at, data + at + run, uint8_t{255});
+    at += run;
+    set = !set;
+  }
+  return mask;
+}
+
+}  // namespace tessera::detection

@@ -1,0 +1,89 @@
+#include "core/detection/silhouette.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tessera::detection {
+namespace {
+
+double NeighbourLimit(const SilhouetteOptions& o, double depth) {
+  return o.neighbour_distance + o.neighbour_distance_per_m2 * depth * depth;
+}
+
+double Distance2(const DepthGrid& g, size_t a, size_t b) {
+  const double dx = g.x[a] - g.x[b], dy = g.y[a] - g.y[b], dz = g.z[a] - g.z[b];
+  return dx * dx + dy * dy + dz * dz;
+}
+
+}  // namespace
+
+Silhouette GrowSilhouette(const DepthGrid& grid, int top_u, int top_v,
+                          const SilhouetteOptions& options) {
+  Silhouette s;
+  if (!grid.Inside(top_u, top_v)) return s;
+  const size_t seed = grid.Index(top_u, top_v);
+  if (!grid.usable[seed]) return s;
+  thread_local std::vector<uint8_t> seen;
+  seen.assign(grid.usable.size(), 0);
+  const double c2 = options.head_distance * options.head_distance;
+  s.pixels.push_back(static_cast<uint32_t>(seed));
+  seen[seed] = 1;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int u_min = top_u, u_max = top_u, v_min = top_v, v_max = top_v;
+  for (size_t next = 0; next < s.pixels.size(); ++next) {
+    const size_t a = s.pixels[next];
+    sum += grid.Point(a);
+    const int u = static_cast<int>(a % static_cast<size_t>(grid.width));
+    const int v = static_cast<int>(a / static_cast<size_t>(grid.width));
+    u_min = std::min(u_min, u), u_max = std::max(u_max, u);
+    v_min = std::min(v_min, v), v_max = std::max(v_max, v);
+    const double limit = NeighbourLimit(options, grid.range[a]);
+    const double c1 = limit * limit;
+    const int du[4] = {-1, 1, 0, 0}, dv[4] = {0, 0, -1, 1};
+    for (int k = 0; k < 4; ++k) {
+      const int nu = u + du[k], nv = v + dv[k];
+      if (!grid.Inside(nu, nv)) continue;
+      const size_t b = grid.Index(nu, nv);
+      if (seen[b] || !grid.usable[b]) continue;
+      if (Distance2(grid, a, b) >= c1 || Distance2(grid, seed, b) >= c2) continue;
+      seen[b] = 1;
+      s.pixels.push_back(static_cast<uint32_t>(b));
+    }
+  }
+  s.centroid = sum / static_cast<double>(s.pixels.size());
+  const int step = grid.step;
+  s.box = {u_min * step, v_min * step, std::min((u_max + 1) * step, grid.intrinsics.width),
+           std::min((v_max + 1) * step, grid.intrinsics.height)};
+  return s;
+}
+
+cv::Mat FullResolutionMask(const DepthGrid& grid, const Silhouette& silhouette,
+                           const cv::Mat& depth, const SilhouetteOptions& options,
+                           double floor_margin, double max_height) {
+  cv::Mat mask(depth.size(), CV_8UC1, cv::Scalar(0));
+  const Intrinsics& k = grid.intrinsics;
+  const Eigen::Matrix3d r = grid.camera_to_world.topLeftCorner<3, 3>();
+  const Eigen::Vector3d t = grid.camera_to_world.topRightCorner<3, 1>();
+  const int step = grid.step;
+  for (const uint32_t i : silhouette.pixels) {
+    const int gu = static_cast<int>(i % static_cast<uint32_t>(grid.width));
+    const int gv = static_cast<int>(i / static_cast<uint32_t>(grid.width));
+    const Eigen::Vector3d centre = grid.Point(i);
+    const double limit = NeighbourLimit(options, grid.range[i]);
+    for (int v = gv * step; v < std::min((gv + 1) * step, depth.rows); ++v) {
+      const float* row = depth.ptr<float>(v);
+      uint8_t* out = mask.ptr<uint8_t>(v);
+      for (int u = gu * step; u < std::min((gu + 1) * step, depth.cols); ++u) {
+        const double d = row[u];
+        if (!(d > 0.0) || !std::isfinite(d)) continue;
+        const Eigen::Vector3d p =
+            d * (r * Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0)) + t;
+        if (p.z() <= floor_margin || p.z() >= max_height) continue;
+        if ((p - centre).norm() < limit) out[u] = 255;
+      }
+    }
+  }
+  return mask;
+}
+
+}  // namespace tessera::detection

@@ -1,0 +1,37 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <opencv2/core/mat.hpp>
+#include <vector>
+
+#include "core/detection/depth_grid.h"
+#include "core/detection/detector_options.h"
+#include "core/types/ground_truth.h"
+
+namespace tessera::detection {
+
+// The silhouette M of Sec. 4: grid pixels grown from the head top over the 4-neighbourhood,
+// each within c1 of the region pixel it was reached from (Eq. 6) and within c2 of the head top
+// (Eq. 7). It grows over every usable pixel rather than the candidate's slice only, so a person
+// whose body the histogram cut into two slices stays whole; the distance tests keep the
+// background out, and the floor is not usable.
+struct Silhouette {
+  std::vector<uint32_t> pixels;  // grid indices, in the order they were reached
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // Eq. 9: mean of the points
+  PixelBox box;  // full-resolution pixels covered by the grid pixels, half-open
+
+  bool Empty() const { return pixels.empty(); }
+};
+
+Silhouette GrowSilhouette(const DepthGrid& grid, int top_u, int top_v,
+                          const SilhouetteOptions& options);
+
+// The silhouette on the full-resolution depth image: a pixel is the person's when the grid
+// pixel it falls into is, its depth is usable and its point lies within c1 of that grid pixel's
+// point. CV_8UC1 of the depth's size, 255 = person. depth: CV_32FC1 metres, as the grid's.
+cv::Mat FullResolutionMask(const DepthGrid& grid, const Silhouette& silhouette,
+                           const cv::Mat& depth, const SilhouetteOptions& options,
+                           double floor_margin, double max_height);
+
+}  // namespace tessera::detection
