@@ -33,17 +33,23 @@ struct CandidateOptions {
   double head_width_min = 0.10;
   double head_width_max = 0.34;
   // Local maxima of the top contour: higher than every column within this distance (metres at
-  // the column's depth) on either side.
+  // the column's depth) on either side whose top point lies within `maximum_depth_window` along
+  // x (a slice can be a metre deep; the tops of things behind a head, and flying pixels on its
+  // outline, are not the head's neighbours).
   double maximum_half_width = 0.1;
-  // Border search on the middle row: gaps of up to this many grid pixels (depth holes in hair)
-  // are bridged; a step in depth of more than `border_depth_step` ends the head.
-  int border_gap = 1;
+  double maximum_depth_window = 0.3;
+  // Border search on the middle row: gaps of up to this width (depth holes in hair) are
+  // bridged; a step in depth of more than `border_depth_step` ends the head.
+  double border_gap = 0.06;
   double border_depth_step = 0.15;
   // Fill ratios of the four test regions (Fig. 3 c). Above: theta_h / 2 high, theta_w wide;
   // left and right: theta_w wide, `side_height` x theta_h high from the top; below: theta_w wide,
   // from theta_h below the top down to the floor at the head's position.
   double above_max_fill = 0.15;
   double side_max_fill = 0.3;
+  // One side may be fuller (an arm raised beside the head, Sec. 4's gestures) when the other is
+  // empty: at most side_max_fill / 2 on one side and `side_max_fill_raised` on the other.
+  double side_max_fill_raised = 0.7;
   double side_height = 0.8;
   double below_min_fill = 0.4;
 };
@@ -72,22 +78,34 @@ struct SilhouetteOptions {
   double neighbour_distance = 0.06;
   double neighbour_distance_per_m2 = 0.006;
   double head_distance = 2.1;  // c2 (Eq. 7): region point to the head top
+  // And at most this far from the head top along x: a person is not deeper than an arm reaching
+  // forward, and a wall just behind someone would otherwise join the silhouette.
+  double depth_extent = 0.6;
 };
 
 // Sec. 4.1 and 4.2: hands on the silhouette.
 struct HandOptions {
   double alpha = 1.0;  // weight of the distance cue D (metres)
   double beta = 0.5;   // weight of the skin cue S / max(S)
-  int hue_bins = 18;   // HSV histogram of the face: H x S classes
-  int saturation_bins = 8;
-  double min_value = 0.12;  // darker pixels have no reliable hue and are no class
+  // HSV histogram of the face: H x S classes, coarse enough that the shading of a small face at
+  // 4 m does not spread the skin over many classes.
+  int hue_bins = 12;
+  int saturation_bins = 4;
+  double min_value = 0.05;  // darker pixels have no reliable hue and are no class
   // Classes are taken from the fullest down until they hold this share of the face's pixels.
   double skin_share = 0.6;
-  double suppression_radius = 0.25;  // around the first maximum, before the second is sought
+  // Around the first maximum, before the second is sought: a forearm's length, so that the
+  // second maximum is not the first hand's own wrist.
+  double suppression_radius = 0.35;
+  double arm_length = 0.65;  // on the first hand's side of the body's axis, suppressed this far
   double min_confidence = 0.55;      // M_hand at a reported hand
+  double min_height = 0.3;  // lower points are feet and shins, never hands
+  double hand_search = 0.25;  // the maximum's neighbourhood searched for its extremity
+  double hand_radius = 0.1;          // the hand's points around the maximum (LocalMedian)
+  double hairline_depth = 0.07;      // the face's skin starts this far below the head top
   // A person is frontal (hands are searched) when the silhouette's width at the shoulders is at
   // least this many times the head width (the Width feature's premise, Sec. 3.2).
-  double frontal_width_ratio = 1.8;
+  double frontal_width_ratio = 1.5;
   double shoulder_depth = 0.3;  // below the head top, where the shoulder width is measured
 };
 

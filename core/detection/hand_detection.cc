@@ -1,6 +1,7 @@
 #include "core/detection/hand_detection.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 
@@ -38,6 +39,18 @@ cv::Vec3b ColourAt(const cv::Mat& rgb, const DepthGrid& g, uint32_t i) {
   return rgb.at<cv::Vec3b>(std::min(v, rgb.rows - 1), std::min(u, rgb.cols - 1));
 }
 
+void AddCellColours(const cv::Mat& rgb, const DepthGrid& g, uint32_t i, const HandOptions& o,
+                    std::vector<int>& classes) {
+  const int u0 = static_cast<int>(i % static_cast<uint32_t>(g.width)) * g.step;
+  const int v0 = static_cast<int>(i / static_cast<uint32_t>(g.width)) * g.step;
+  for (int v = v0; v < std::min(v0 + g.step, rgb.rows); ++v) {
+    for (int u = u0; u < std::min(u0 + g.step, rgb.cols); ++u) {
+      const cv::Vec3b c = rgb.at<cv::Vec3b>(v, u);
+      classes.push_back(HsvClass(c[0], c[1], c[2], o));
+    }
+  }
+}
+
 // The face histogram's skin classes (fullest first until skin_share of the face's pixels) as a
 // per-class weight S / max(S); empty when the face has no classified pixel.
 std::vector<double> SkinWeights(const std::vector<int>& face_classes, const HandOptions& o) {
@@ -64,6 +77,75 @@ std::vector<double> SkinWeights(const std::vector<int>& face_classes, const Hand
     weight[static_cast<size_t>(c)] = count[static_cast<size_t>(c)] / max_count;
   }
   return weight;
+}
+
+// M_hand averaged over each pixel's 3 x 3 neighbours in the silhouette: the depth noise of a
+// single outline pixel would otherwise make it the maximum of D.
+std::vector<double> Smoothed(const DepthGrid& g, const Silhouette& sil,
+                             const std::vector<double>& raw) {
+  thread_local std::vector<int32_t> position;
+  position.assign(g.usable.size(), -1);
+  for (size_t k = 0; k < sil.pixels.size(); ++k) position[sil.pixels[k]] = static_cast<int32_t>(k);
+  std::vector<double> out(raw.size(), -1.0);
+  for (size_t k = 0; k < sil.pixels.size(); ++k) {
+    if (raw[k] < 0.0) continue;
+    const int u = static_cast<int>(sil.pixels[k] % static_cast<uint32_t>(g.width));
+    const int v = static_cast<int>(sil.pixels[k] / static_cast<uint32_t>(g.width));
+    double sum = 0.0;
+    int n = 0;
+    for (int dv = -1; dv <= 1; ++dv) {
+      for (int du = -1; du <= 1; ++du) {
+        if (!g.Inside(u + du, v + dv)) continue;
+        const int32_t j = position[g.Index(u + du, v + dv)];
+        if (j < 0 || raw[static_cast<size_t>(j)] < 0.0) continue;
+        sum += raw[static_cast<size_t>(j)];
+        ++n;
+      }
+    }
+    out[k] = sum / n;
+  }
+  return out;
+}
+
+// Along a hanging or bare arm M_hand is nearly flat from the elbow to the fingers: of the points
+// near the maximum that come close to it, the hand is the one farthest from the body's centroid.
+size_t Extremity(const DepthGrid& g, const Silhouette& sil, const std::vector<double>& m,
+                 size_t best, double radius) {
+  const Eigen::Vector3d centre = g.Point(sil.pixels[best]);
+  size_t out = best;
+  double farthest = (centre - sil.centroid).squaredNorm();
+  for (size_t k = 0; k < sil.pixels.size(); ++k) {
+    if (m[k] < 0.9 * m[best]) continue;
+    const Eigen::Vector3d p = g.Point(sil.pixels[k]);
+    if ((p - centre).squaredNorm() > radius * radius) continue;
+    if (const double d = (p - sil.centroid).squaredNorm(); d > farthest) {
+      farthest = d;
+      out = k;
+    }
+  }
+  return out;
+}
+
+// The hand's position: the per-axis median of the silhouette points within `radius` of the
+// maximum whose confidence is at least half of it. The maximum itself is the silhouette's
+// outermost point, often a pixel of mixed depth at the hand's edge.
+Eigen::Vector3d LocalMedian(const DepthGrid& g, const Silhouette& sil, const std::vector<double>& m,
+                            size_t best, double radius) {
+  const Eigen::Vector3d centre = g.Point(sil.pixels[best]);
+  std::array<std::vector<double>, 3> axes;
+  for (size_t k = 0; k < sil.pixels.size(); ++k) {
+    if (m[k] < 0.5 * m[best]) continue;
+    const Eigen::Vector3d p = g.Point(sil.pixels[k]);
+    if ((p - centre).squaredNorm() > radius * radius) continue;
+    for (int a = 0; a < 3; ++a) axes[static_cast<size_t>(a)].push_back(p[a]);
+  }
+  Eigen::Vector3d out;
+  for (int a = 0; a < 3; ++a) {
+    std::vector<double>& v = axes[static_cast<size_t>(a)];
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    out[a] = v[v.size() / 2];
+  }
+  return out;
 }
 
 }  // namespace
@@ -100,9 +182,15 @@ HandResult DetectHands(const DepthGrid& g, const HeadCandidate& head, const Silh
   if (!result.frontal) return result;
   const double head_lateral = frame.Lateral(head.head_top.x(), head.head_top.y());
   const double face_bottom = head.head_top.z() - head_height;
-  auto is_face = [&](uint32_t i) {
+  auto is_head = [&](uint32_t i) {
     return g.z[i] >= face_bottom &&
            std::abs(frame.Lateral(g.x[i], g.y[i]) - head_lateral) <= 0.5 * head.head_width;
+  };
+  // The face proper: below the hairline, the middle half of the head's width.
+  const double face_top = head.head_top.z() - o.hairline_depth;
+  auto is_face = [&](uint32_t i) {
+    return g.z[i] >= face_bottom && g.z[i] <= face_top &&
+           std::abs(frame.Lateral(g.x[i], g.y[i]) - head_lateral) <= 0.25 * head.head_width;
   };
   const bool colour = !rgb.empty();
   std::vector<int> classes(sil.pixels.size(), -1), face_classes;
@@ -110,37 +198,47 @@ HandResult DetectHands(const DepthGrid& g, const HeadCandidate& head, const Silh
     for (size_t k = 0; k < sil.pixels.size(); ++k) {
       const cv::Vec3b c = ColourAt(rgb, g, sil.pixels[k]);
       classes[k] = HsvClass(c[0], c[1], c[2], o);
-      if (is_face(sil.pixels[k])) face_classes.push_back(classes[k]);
+      // The face is small at a distance: all image pixels of its grid cells go into the histogram.
+      if (is_face(sil.pixels[k])) AddCellColours(rgb, g, sil.pixels[k], o, face_classes);
     }
   }
   const std::vector<double> skin = SkinWeights(face_classes, o);
-  std::vector<double> m(sil.pixels.size(), -1.0);
+  std::vector<double> raw(sil.pixels.size(), -1.0);
   for (size_t k = 0; k < sil.pixels.size(); ++k) {
     const uint32_t i = sil.pixels[k];
-    if (is_face(i)) continue;
+    if (is_head(i) || g.z[i] < o.min_height) continue;
     const double d = std::hypot(g.x[i] - sil.centroid.x(), g.y[i] - sil.centroid.y());
     const double s = skin.empty() || classes[k] < 0 ? 0.0 : skin[static_cast<size_t>(classes[k])];
-    m[k] = o.alpha * d + o.beta * s;
+    raw[k] = o.alpha * d + o.beta * s;
   }
+  std::vector<double> m = Smoothed(g, sil, raw);
   for (int hand = 0; hand < 2; ++hand) {
     const auto best = std::max_element(m.begin(), m.end());
     if (best == m.end() || *best < o.min_confidence) break;
-    const size_t k = static_cast<size_t>(best - m.begin());
+    const size_t k = Extremity(g, sil, m, static_cast<size_t>(best - m.begin()), o.hand_search);
     const uint32_t i = sil.pixels[k];
     DetectedHand h;
-    h.world = g.Point(i);
+    h.world = LocalMedian(g, sil, m, k, o.hand_radius);
     const auto width = static_cast<uint32_t>(g.width);
     h.pixel = {static_cast<double>(i % width) * g.step, static_cast<double>(i / width) * g.step};
-    h.confidence = *best;
+    h.confidence = m[k];
     // Facing the sensor, a person's left is the sensor's right: lower lateral coordinate.
     h.side =
         frame.Lateral(h.world.x(), h.world.y()) < frame.Lateral(sil.centroid.x(), sil.centroid.y())
             ? "left"
             : "right";
     result.hands.push_back(h);
+    // The neighbourhood of the first maximum: within the suppression radius, and on its side of
+    // the body's axis within an arm's length (else the second maximum is the first arm's elbow).
     const double r2 = o.suppression_radius * o.suppression_radius;
+    const double arm2 = o.arm_length * o.arm_length;
+    const double axis = frame.Lateral(sil.centroid.x(), sil.centroid.y());
+    const bool left_of_axis = frame.Lateral(h.world.x(), h.world.y()) < axis;
     for (size_t j = 0; j < m.size(); ++j) {
-      if ((g.Point(sil.pixels[j]) - h.world).squaredNorm() < r2) m[j] = -1.0;
+      const uint32_t pj = sil.pixels[j];
+      const double d2 = (g.Point(pj) - h.world).squaredNorm();
+      const bool same_side = (frame.Lateral(g.x[pj], g.y[pj]) < axis) == left_of_axis;
+      if (d2 < r2 || (same_side && d2 < arm2)) m[j] = -1.0;
     }
   }
   return result;

@@ -74,11 +74,13 @@ class HeadModel {
   bool IsMaximum(int s, int u) const {
     if (Top(s, u) < 0) return false;
     const double z = TopZ(s, u);
+    const double x = grid_.x[grid_.Index(u, Top(s, u))];
     const double depth = grid_.range[grid_.Index(u, Top(s, u))];
     const int r = std::max(
         1, static_cast<int>(std::lround(o_.maximum_half_width * grid_.PixelsPerMetreU(depth))));
     for (int k = std::max(0, u - r); k <= std::min(grid_.width - 1, u + r); ++k) {
       if (k == u || Top(s, k) < 0) continue;
+      if (std::abs(grid_.x[grid_.Index(k, Top(s, k))] - x) > o_.maximum_depth_window) continue;
       const double zk = TopZ(s, k);
       if (k < u ? zk >= z : zk > z) return false;
     }
@@ -98,12 +100,12 @@ class HeadModel {
 
   // Walks along the row from u in direction `dir` while the slice continues (gaps of up to
   // border_gap pixels bridged, no step in depth); returns the last pixel of the head's row.
-  int Border(int s, int u, int v, int dir, int limit_px) const {
+  int Border(int s, int u, int v, int dir, int limit_px, int max_gap) const {
     int last = u;
     int gap = 0;
     for (int k = u + dir; k >= 0 && k < grid_.width && std::abs(k - u) <= limit_px; k += dir) {
       if (!InSlice(s, k, v)) {
-        if (++gap > o_.border_gap) break;
+        if (++gap > max_gap) break;
         continue;
       }
       if (std::abs(grid_.range[grid_.Index(k, v)] - grid_.range[grid_.Index(last, v)]) >
@@ -144,8 +146,9 @@ class HeadModel {
     c.middle_v = middle->y();
     const double ppm_u = grid_.PixelsPerMetreU(c.depth);
     const int limit = static_cast<int>(std::ceil(o_.head_width_max * ppm_u)) + 1;
-    c.left_u = Border(s, middle->x(), c.middle_v, -1, limit);
-    c.right_u = Border(s, middle->x(), c.middle_v, +1, limit);
+    const int gap = std::max(1, static_cast<int>(o_.border_gap * ppm_u));
+    c.left_u = Border(s, middle->x(), c.middle_v, -1, limit, gap);
+    c.right_u = Border(s, middle->x(), c.middle_v, +1, limit, gap);
     c.head_width = (grid_.Point(grid_.Index(c.left_u, c.middle_v)) -
                     grid_.Point(grid_.Index(c.right_u, c.middle_v)))
                        .norm();
@@ -173,7 +176,12 @@ class HeadModel {
     c.fill_right = Fill(s, right, false, true);
     c.fill_below = Fill(s, below, true, false);
     if (c.fill_above > o_.above_max_fill) return Rejection::kAbove;
-    if (c.fill_left > o_.side_max_fill || c.fill_right > o_.side_max_fill) return Rejection::kSide;
+    const double lower = std::min(c.fill_left, c.fill_right);
+    const double higher = std::max(c.fill_left, c.fill_right);
+    const bool sides_empty = higher <= o_.side_max_fill;
+    const bool one_arm_raised =
+        lower <= 0.5 * o_.side_max_fill && higher <= o_.side_max_fill_raised;
+    if (!sides_empty && !one_arm_raised) return Rejection::kSide;
     if (c.fill_below < o_.below_min_fill) return Rejection::kBelow;
     return Rejection::kNone;
   }

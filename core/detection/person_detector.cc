@@ -39,11 +39,16 @@ std::vector<PersonDetection> ClassifyCandidates(const FrameCandidates& frame, co
     PersonDetection d;
     d.head = head;
     d.score = score;
-    d.silhouette = GrowSilhouette(frame.grid, head.top_u, head.top_v, options.silhouette);
-    if (options.find_hands)
-      d.hands = DetectHands(frame.grid, head, d.silhouette, rgb, options.hands,
-                            options.candidates.head_height);
     out.push_back(std::move(d));
+  }
+  std::vector<std::pair<int, int>> seeds;
+  for (const PersonDetection& d : out) seeds.emplace_back(d.head.top_u, d.head.top_v);
+  std::vector<Silhouette> silhouettes = GrowSilhouettes(frame.grid, seeds, options.silhouette);
+  for (size_t k = 0; k < out.size(); ++k) {
+    out[k].silhouette = std::move(silhouettes[k]);
+    if (options.find_hands)
+      out[k].hands = DetectHands(frame.grid, out[k].head, out[k].silhouette, rgb, options.hands,
+                                 options.candidates.head_height);
   }
   return out;
 }

@@ -15,46 +15,72 @@ double Distance2(const DepthGrid& g, size_t a, size_t b) {
   return dx * dx + dy * dy + dz * dz;
 }
 
-}  // namespace
-
-Silhouette GrowSilhouette(const DepthGrid& grid, int top_u, int top_v,
-                          const SilhouetteOptions& options) {
-  Silhouette s;
-  if (!grid.Inside(top_u, top_v)) return s;
-  const size_t seed = grid.Index(top_u, top_v);
-  if (!grid.usable[seed]) return s;
-  thread_local std::vector<uint8_t> seen;
-  seen.assign(grid.usable.size(), 0);
-  const double c2 = options.head_distance * options.head_distance;
-  s.pixels.push_back(static_cast<uint32_t>(seed));
-  seen[seed] = 1;
+// Centroid (Eq. 9) and box of the grown pixels.
+void Summarise(const DepthGrid& grid, Silhouette& s) {
+  if (s.pixels.empty()) return;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  int u_min = top_u, u_max = top_u, v_min = top_v, v_max = top_v;
-  for (size_t next = 0; next < s.pixels.size(); ++next) {
-    const size_t a = s.pixels[next];
-    sum += grid.Point(a);
-    const int u = static_cast<int>(a % static_cast<size_t>(grid.width));
-    const int v = static_cast<int>(a / static_cast<size_t>(grid.width));
+  const auto w = static_cast<uint32_t>(grid.width);
+  int u_min = grid.width, u_max = -1, v_min = grid.height, v_max = -1;
+  for (const uint32_t i : s.pixels) {
+    sum += grid.Point(i);
+    const int u = static_cast<int>(i % w), v = static_cast<int>(i / w);
     u_min = std::min(u_min, u), u_max = std::max(u_max, u);
     v_min = std::min(v_min, v), v_max = std::max(v_max, v);
-    const double limit = NeighbourLimit(options, grid.range[a]);
-    const double c1 = limit * limit;
-    const int du[4] = {-1, 1, 0, 0}, dv[4] = {0, 0, -1, 1};
-    for (int k = 0; k < 4; ++k) {
-      const int nu = u + du[k], nv = v + dv[k];
-      if (!grid.Inside(nu, nv)) continue;
-      const size_t b = grid.Index(nu, nv);
-      if (seen[b] || !grid.usable[b]) continue;
-      if (Distance2(grid, a, b) >= c1 || Distance2(grid, seed, b) >= c2) continue;
-      seen[b] = 1;
-      s.pixels.push_back(static_cast<uint32_t>(b));
-    }
   }
   s.centroid = sum / static_cast<double>(s.pixels.size());
   const int step = grid.step;
   s.box = {u_min * step, v_min * step, std::min((u_max + 1) * step, grid.intrinsics.width),
            std::min((v_max + 1) * step, grid.intrinsics.height)};
-  return s;
+}
+
+}  // namespace
+
+Silhouette GrowSilhouette(const DepthGrid& grid, int top_u, int top_v,
+                          const SilhouetteOptions& options) {
+  return GrowSilhouettes(grid, {{top_u, top_v}}, options).front();
+}
+
+std::vector<Silhouette> GrowSilhouettes(const DepthGrid& grid,
+                                        const std::vector<std::pair<int, int>>& seeds,
+                                        const SilhouetteOptions& options) {
+  std::vector<Silhouette> out(seeds.size());
+  thread_local std::vector<int32_t> owner;
+  owner.assign(grid.usable.size(), -1);
+  // (pixel, region) in the order reached: breadth first over all regions at once.
+  std::vector<std::pair<uint32_t, int32_t>> queue;
+  std::vector<size_t> seed_index(seeds.size());
+  for (size_t r = 0; r < seeds.size(); ++r) {
+    const auto [u, v] = seeds[r];
+    if (!grid.Inside(u, v)) continue;
+    const size_t i = grid.Index(u, v);
+    seed_index[r] = i;
+    if (!grid.usable[i] || owner[i] >= 0) continue;
+    owner[i] = static_cast<int32_t>(r);
+    queue.emplace_back(static_cast<uint32_t>(i), static_cast<int32_t>(r));
+  }
+  const double c2 = options.head_distance * options.head_distance;
+  const int du[4] = {-1, 1, 0, 0}, dv[4] = {0, 0, -1, 1};
+  for (size_t next = 0; next < queue.size(); ++next) {
+    const auto [a, r] = queue[next];
+    const size_t seed = seed_index[static_cast<size_t>(r)];
+    out[static_cast<size_t>(r)].pixels.push_back(a);
+    const int u = static_cast<int>(a % static_cast<uint32_t>(grid.width));
+    const int v = static_cast<int>(a / static_cast<uint32_t>(grid.width));
+    const double limit = NeighbourLimit(options, grid.range[a]);
+    const double c1 = limit * limit;
+    for (int k = 0; k < 4; ++k) {
+      const int nu = u + du[k], nv = v + dv[k];
+      if (!grid.Inside(nu, nv)) continue;
+      const size_t b = grid.Index(nu, nv);
+      if (owner[b] >= 0 || !grid.usable[b]) continue;
+      if (Distance2(grid, a, b) >= c1 || Distance2(grid, seed, b) >= c2) continue;
+      if (std::abs(grid.x[b] - grid.x[seed]) > options.depth_extent) continue;
+      owner[b] = r;
+      queue.emplace_back(static_cast<uint32_t>(b), r);
+    }
+  }
+  for (Silhouette& s : out) Summarise(grid, s);
+  return out;
 }
 
 cv::Mat FullResolutionMask(const DepthGrid& grid, const Silhouette& silhouette,

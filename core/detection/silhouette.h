@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <opencv2/core/mat.hpp>
+#include <utility>
 #include <vector>
 
 #include "core/detection/depth_grid.h"
@@ -13,9 +14,9 @@ namespace tessera::detection {
 
 // The silhouette M of Sec. 4: grid pixels grown from the head top over the 4-neighbourhood,
 // each within c1 of the region pixel it was reached from (Eq. 6) and within c2 of the head top
-// (Eq. 7). It grows over every usable pixel rather than the candidate's slice only, so a person
-// whose body the histogram cut into two slices stays whole; the distance tests keep the
-// background out, and the floor is not usable.
+// (Eq. 7), and within depth_extent of it along x. It grows over every usable pixel rather than
+// the candidate's slice only, so a person whose body the histogram cut into two slices stays
+// whole; the distance tests keep the background out, and the floor is not usable.
 struct Silhouette {
   std::vector<uint32_t> pixels;  // grid indices, in the order they were reached
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // Eq. 9: mean of the points
@@ -26,6 +27,14 @@ struct Silhouette {
 
 Silhouette GrowSilhouette(const DepthGrid& grid, int top_u, int top_v,
                           const SilhouetteOptions& options);
+
+// The silhouettes of several persons of one frame grown together, breadth first from all head
+// tops at once: a pixel two persons could both reach (hands touching, one person behind
+// another) goes to the one that reaches it in fewer steps, instead of both silhouettes taking
+// both persons. Seeds are (u, v) grid pixels; the result is in their order.
+std::vector<Silhouette> GrowSilhouettes(const DepthGrid& grid,
+                                        const std::vector<std::pair<int, int>>& seeds,
+                                        const SilhouetteOptions& options);
 
 // The silhouette on the full-resolution depth image: a pixel is the person's when the grid
 // pixel it falls into is, its depth is usable and its point lies within c1 of that grid pixel's
