@@ -1,6 +1,7 @@
 # tessera_core: algorithms on in-memory data. No files, no SQL, no Qt (DESIGN.md, Layers).
 add_library(tessera_core
   types/ground_truth.cc
+  util/json_checks.cc
   util/progress.cc
 )
 add_subdirectory(geometry)
@@ -17,6 +18,7 @@ add_subdirectory(tracking)
 add_library(Tessera::core ALIAS tessera_core)
 target_include_directories(tessera_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(tessera_core PUBLIC Eigen3::Eigen opencv_core opencv_imgproc)
+target_link_libraries(tessera_core PRIVATE nlohmann_json::nlohmann_json)
 tessera_target_warnings(tessera_core)
 
 # Installable package for programs that classify in real time (examples/classify_pcd,

@@ -14,7 +14,9 @@ add_executable(tessera
   command_features.cc
   command_tessellations.cc
   command_train.cc
+  command_detect.cc
   command_evaluate.cc
+  command_evaluate_detector.cc
   command_report.cc
   command_help.cc
 )

@@ -66,6 +66,12 @@ const std::vector<CommandHelp>& CommandTable() {
        "tessera report evaluate-20240501-120000 --out paper-report --failures 12"},
       {"failures", "an experiment's most confident wrong test predictions",
        "tessera failures 3 --attribute long_hair --cell ours/ycbcr/seq1-4 --limit 20"},
+      {"train-detector", "train the person detector on a project's ground truth",
+       "tessera train-detector --project lab.db --features frontal --out detector.json"},
+      {"detect", "find persons, hands and tracks in recordings (or in PCD files, no project)",
+       "tessera detect --project lab.db --model detector.json --recording 3"},
+      {"evaluate-detector", "the detector's Table 2 beside PCL's people detector, 60/40 split",
+       "tessera evaluate-detector --project lab.db --features frontal,width,both --json"},
       {"help", "list every command with an example", "tessera help"},
   };
   return table;

@@ -30,6 +30,8 @@ void RegisterTessellations(CLI::App& app, Context& context);  // tessellations
 void RegisterTrain(CLI::App& app, Context& context);          // train, classify
 void RegisterEvaluate(CLI::App& app, Context& context);       // evaluate
 void RegisterReport(CLI::App& app, Context& context);         // report, failures, experiments
+void RegisterDetection(CLI::App& app, Context& context);  // train-detector, detect, evaluate-detector
+void RegisterEvaluateDetector(CLI::App& app, Context& context);
 void RegisterHelp(CLI::App& app, Context& context);
 
 // --box W,D,H and --theta T as given (either may be absent); InputError naming the option.

@@ -70,6 +70,7 @@ int main(int argc, char** argv) {
   cli::RegisterTrain(app, context);
   cli::RegisterEvaluate(app, context);
   cli::RegisterReport(app, context);
+  cli::RegisterDetection(app, context);
   cli::RegisterHelp(app, context);
   try {
     app.parse(argc, argv);

@@ -4,7 +4,10 @@ add_library(tessera_jobs
   check_frames.cc
   classify_job.cc
   dataset_info_job.cc
+  detect_job.cc
+  detector_data.cc
   export_job.cc
+  evaluate_detector_job.cc
   evaluate_hog.cc
   evaluate_job.cc
   evaluate_results.cc
@@ -22,6 +25,7 @@ add_library(tessera_jobs
   report_job.cc
   report_tables.cc
   synth_job.cc
+  train_detector_job.cc
   train_job.cc
   training.cc
 )

@@ -2,17 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <condition_variable>
-#include <deque>
-#include <exception>
 #include <functional>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <thread>
 
 #include "app/jobs/export_samples.h"
 #include "app/jobs/labels_job.h"
+#include "app/jobs/ordered_work.h"
 #include "core/labels/label_table.h"
 #include "core/util/error.h"
 #include "io/dataset/dataset_file.h"
@@ -126,77 +122,6 @@ std::vector<DatasetPerson> PersonsOf(const ProjectDatabase& db, const ExportPlan
   return persons;
 }
 
-// Decodes frames on worker threads and hands their samples over in frame order, with a bounded
-// number of frames in flight.
-class OrderedDecoder {
- public:
-  OrderedDecoder(const ExportPlan& plan, const ExportOptions& options, int threads,
-                 std::stop_token stop)
-      : plan_(plan), options_(options), window_(2 * static_cast<size_t>(threads) + 2) {
-    for (int i = 0; i < threads; ++i) workers_.emplace_back([this, stop] { Work(stop); });
-  }
-  ~OrderedDecoder() {
-    {
-      std::lock_guard lock(mutex_);
-      closing_ = true;
-    }
-    changed_.notify_all();
-    for (std::thread& w : workers_) w.join();
-  }
-
-  // The samples of frame `index`, waiting for them; rethrows a worker's failure.
-  std::vector<DatasetSample> Take(size_t index) {
-    std::unique_lock lock(mutex_);
-    changed_.wait(lock, [&] { return failure_ || done_.count(index) > 0; });
-    if (failure_) std::rethrow_exception(failure_);
-    std::vector<DatasetSample> samples = std::move(done_[index]);
-    done_.erase(index);
-    taken_ = index + 1;
-    changed_.notify_all();
-    return samples;
-  }
-
- private:
-  void Work(std::stop_token stop) {
-    while (true) {
-      size_t index = 0;
-      {
-        std::unique_lock lock(mutex_);
-        changed_.wait(lock, [&] { return closing_ || failure_ || next_ < taken_ + window_; });
-        if (closing_ || failure_ || next_ >= plan_.frames.size()) return;
-        index = next_++;
-      }
-      try {
-        ThrowIfStopped(stop);
-        std::vector<DatasetSample> samples = SamplesOfFrame(plan_.frames[index], options_);
-        std::lock_guard lock(mutex_);
-        done_.emplace(index, std::move(samples));
-      } catch (...) {
-        std::lock_guard lock(mutex_);
-        if (!failure_) failure_ = std::current_exception();
-      }
-      changed_.notify_all();
-    }
-  }
-
-  const ExportPlan& plan_;
-  const ExportOptions& options_;
-  const size_t window_;
-  std::mutex mutex_;
-  std::condition_variable changed_;
-  size_t next_ = 0, taken_ = 0;
-  bool closing_ = false;
-  std::exception_ptr failure_;
-  std::map<size_t, std::vector<DatasetSample>> done_;
-  std::vector<std::thread> workers_;
-};
-
-int ThreadCount(const ExportOptions& options, size_t frames) {
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int wanted = options.threads > 0 ? options.threads : cores;
-  return std::max(1, std::min(wanted, static_cast<int>(std::max<size_t>(1, frames))));
-}
-
 // Writes the dataset file of the plan at `temp`.
 void WriteDataset(const fs::path& temp, const DatasetHeader& header,
                   std::vector<DatasetPerson> persons,
@@ -308,7 +233,9 @@ ExportResult RunExport(const ExportOptions& options, ProgressSink& progress, std
 void DecodeInOrder(const ExportPlan& plan, const ExportOptions& options, ProgressSink& progress,
                    std::stop_token stop, ExportResult& result,
                    const std::function<void(const DatasetSample&)>& take) {
-  OrderedDecoder decoder(plan, options, ThreadCount(options, plan.frames.size()), stop);
+  OrderedWork<std::vector<DatasetSample>> decoder(
+      plan.frames.size(), WorkerThreads(options.threads, plan.frames.size()),
+      [&](size_t i) { return SamplesOfFrame(plan.frames[i], options); }, stop);
   for (size_t i = 0; i < plan.frames.size(); ++i) {
     for (const DatasetSample& sample : decoder.Take(i)) {
       if (sample.cloud.size() == 0) {

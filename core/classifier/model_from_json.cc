@@ -3,7 +3,6 @@
 
 #include <cmath>
 #include <cstdint>
-#include <initializer_list>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -11,104 +10,15 @@
 
 #include "core/classifier/attribute_model.h"
 #include "core/classifier/model_json.h"
+#include "core/util/json_checks.h"
 
 namespace tessera {
 namespace {
 
-using Json = nlohmann::ordered_json;
-
-[[noreturn]] void Fail(const std::string& path, const std::string& what) {
-  throw std::invalid_argument(path + ": " + what);
-}
-
-std::string Item(const std::string& array, size_t i) {
-  return array + "[" + std::to_string(i) + "]";
-}
-
-// Objects: every listed field must be there and nothing else may be (a misspelt optional field
-// would otherwise be ignored without a word).
-const Json& Object(const Json& v, const std::string& path,
-                   std::initializer_list<const char*> fields) {
-  if (!v.is_object()) Fail(path, "expected an object");
-  for (const char* field : fields) {
-    if (!v.contains(field)) Fail(path, std::string("missing field ") + field);
-  }
-  for (const auto& [key, value] : v.items()) {
-    bool known = false;
-    for (const char* field : fields) known = known || key == field;
-    if (!known) Fail(path, "unknown field " + key);
-  }
-  return v;
-}
-
-std::string Path(const std::string& parent, const char* field) {
-  return parent.empty() ? field : parent + "." + field;
-}
-
-double Number(const Json& object, const std::string& parent, const char* field) {
-  const Json& v = object.at(field);
-  const std::string path = Path(parent, field);
-  if (!v.is_number()) Fail(path, "expected a number");
-  const double x = v.get<double>();
-  if (!std::isfinite(x)) Fail(path, "not a finite number");
-  return x;
-}
-
-int64_t Integer(const Json& object, const std::string& parent, const char* field, int64_t lo,
-                int64_t hi) {
-  const Json& v = object.at(field);
-  const std::string path = Path(parent, field);
-  if (!v.is_number_integer()) Fail(path, "expected an integer");
-  if (v.is_number_unsigned() && v.get<uint64_t>() > static_cast<uint64_t>(hi)) {
-    Fail(path, v.dump() + " is out of range " + std::to_string(lo) + ".." + std::to_string(hi));
-  }
-  const auto x = v.get<int64_t>();
-  if (x < lo || x > hi) {
-    Fail(path,
-         std::to_string(x) + " is out of range " + std::to_string(lo) + ".." + std::to_string(hi));
-  }
-  return x;
-}
-
-// An index into an array of `count` items of the model.
-int Index(const Json& v, const std::string& path, size_t count, const char* items) {
-  if (!v.is_number_integer()) Fail(path, "expected an integer");
-  const bool in_range = v.is_number_unsigned() ? v.get<uint64_t>() < count
-                                               : v.get<int64_t>() >= 0 &&
-                                                     v.get<int64_t>() < static_cast<int64_t>(count);
-  if (!in_range) {
-    Fail(path, v.dump() + " is out of range (" + std::to_string(count) + " " + items + ")");
-  }
-  return v.get<int>();
-}
-
-bool Bool(const Json& v, const std::string& path) {
-  if (!v.is_boolean()) Fail(path, "expected true or false");
-  return v.get<bool>();
-}
+using namespace json_checks;
 
 std::string String(const Json& object, const char* field) {
-  const Json& v = object.at(field);
-  if (!v.is_string()) Fail(field, "expected a string");
-  return v.get<std::string>();
-}
-
-// Checked before anything else, so that another kind of JSON file, or a newer model file, is
-// reported as such and not by its first unexpected field.
-void CheckFormatAndVersion(const Json& root) {
-  if (!root.is_object()) Fail("model", "expected a JSON object");
-  if (!root.contains("format") || !root.at("format").is_string() ||
-      root.at("format").get<std::string>() != kModelFormat) {
-    Fail("format", std::string("expected ") + kModelFormat);
-  }
-  if (!root.contains("schema_version")) Fail("model", "missing field schema_version");
-  const Json& version = root.at("schema_version");
-  if (!version.is_number_integer()) Fail("schema_version", "expected an integer");
-  if (version.dump() != std::to_string(kModelSchemaVersion)) {
-    throw std::invalid_argument("schema_version " + version.dump() +
-                                " is not supported (this Tessera reads " +
-                                std::to_string(kModelSchemaVersion) + ")");
-  }
+  return json_checks::String(object, "", field);
 }
 
 void ReadHeader(const Json& root, AttributeModel& m) {
@@ -214,25 +124,11 @@ void ReadVoxelsAndStumps(const Json& root, AttributeModel& m) {
   }
 }
 
-Json Parse(std::string_view text) {
-  try {
-    return Json::parse(text.begin(), text.end());
-  } catch (const Json::exception& e) {  // parse_error, or out_of_range for 1e999
-    // Drop nlohmann's "[json.exception.parse_error.101] " prefix; the rest says where.
-    std::string what = e.what();
-    const size_t bracket = what.find("] ");
-    if (what.starts_with("[json.exception") && bracket != std::string::npos) {
-      what.erase(0, bracket + 2);
-    }
-    throw std::invalid_argument("not JSON: " + what);
-  }
-}
-
 }  // namespace
 
 AttributeModel ModelFromJson(std::string_view text) {
   const Json root = Parse(text);
-  CheckFormatAndVersion(root);
+  CheckFormatAndVersion(root, "model", kModelFormat, "schema_version", kModelSchemaVersion);
   Object(root, "model",
          {"format", "schema_version", "attribute", "feature_set", "boost", "preprocessing",
           "voxels", "stumps", "provenance"});

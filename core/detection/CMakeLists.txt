@@ -2,6 +2,7 @@
 target_sources(tessera_core PRIVATE
   depth_grid.cc
   depth_slices.cc
+  detector_model.cc
   fourier_features.cc
   hand_detection.cc
   head_candidates.cc
@@ -10,4 +11,4 @@ target_sources(tessera_core PRIVATE
   run_length.cc
   silhouette.cc
 )
-target_link_libraries(tessera_core PRIVATE opencv_ml)
+target_link_libraries(tessera_core PRIVATE opencv_ml nlohmann_json::nlohmann_json)

@@ -12,6 +12,7 @@ add_dependencies(tessera_io tessera_migrations_sql)
 
 target_sources(tessera_io PRIVATE
   db_util.cc
+  detector_runs.cc
   experiments.cc
   frames.cc
   labels.cc

@@ -20,6 +20,17 @@ constexpr const char* kSelectFrames = R"sql(
          (SELECT count(*) FROM detections d WHERE d.frame_id = f.id)
   FROM frames f)sql";
 
+// Column 25 is the frame's index (for RecordingDetections).
+constexpr const char* kSelectDetections = R"sql(
+  SELECT d.id, d.frame_id, d.source, p.code, t.name, d.coordinates, d.box_x0, d.box_y0,
+         d.box_x1, d.box_y1, d.head_x, d.head_y, d.head_z, d.centroid_x, d.centroid_y,
+         d.centroid_z, d.visible_fraction, d.distance, d.bearing_deg, d.orientation_deg, d.score,
+         d.mask_value, d.posture, d.head_visible_fraction, d.silhouette, f.frame_index
+  FROM detections d
+  JOIN frames f ON f.id = d.frame_id
+  LEFT JOIN persons p ON p.id = d.person_id
+  LEFT JOIN tracks t ON t.id = d.track_id)sql";
+
 FrameRow ReadFrame(const sqlite::Statement& row) {
   FrameRow frame;
   frame.id = row.Int(0);
@@ -125,13 +136,15 @@ DetectionRow ReadDetection(const sqlite::Statement& row) {
   return detection;
 }
 
-void ReadHands(sqlite3* db, int64_t frame_id, std::vector<DetectionRow>& detections) {
-  std::unordered_map<int64_t, DetectionRow*> by_id;
-  for (DetectionRow& detection : detections) by_id.emplace(detection.id, &detection);
-  sqlite::Statement select(db, R"sql(
+// The hands of the detections of one frame (`by_recording` false) or of a whole recording.
+void ReadHands(sqlite3* db, int64_t id, bool by_recording,
+               const std::unordered_map<int64_t, DetectionRow*>& by_id) {
+  sqlite::Statement select(db, std::string(R"sql(
     SELECT h.detection_id, h.side, h.x, h.y, h.z, h.u, h.v, h.visible, h.confidence FROM hands h
-    JOIN detections d ON d.id = h.detection_id WHERE d.frame_id = ?1 ORDER BY h.id)sql");
-  select.Bind(1, frame_id);
+    JOIN detections d ON d.id = h.detection_id JOIN frames f ON f.id = d.frame_id WHERE )sql") +
+                                   (by_recording ? "f.recording_id" : "d.frame_id") +
+                                   " = ?1 ORDER BY h.id");
+  select.Bind(1, id);
   while (select.Step()) {
     Hand hand;
     hand.side = select.Text(1);
@@ -139,7 +152,8 @@ void ReadHands(sqlite3* db, int64_t frame_id, std::vector<DetectionRow>& detecti
     if (!select.IsNull(5)) hand.pixel = Eigen::Vector2d(select.Double(5), select.Double(6));
     if (const auto visible = select.OptInt(7)) hand.visible = *visible != 0;
     hand.confidence = select.OptDouble(8);
-    by_id.at(select.Int(0))->observation.hands.push_back(std::move(hand));
+    if (const auto it = by_id.find(select.Int(0)); it != by_id.end())
+      it->second->observation.hands.push_back(std::move(hand));
   }
 }
 
@@ -164,19 +178,30 @@ FrameRow ProjectDatabase::FrameAt(int64_t recording_id, long index) const {
 }
 
 std::vector<DetectionRow> ProjectDatabase::Detections(int64_t frame_id) const {
-  sqlite::Statement select(reader(), R"sql(
-    SELECT d.id, d.frame_id, d.source, p.code, t.name, d.coordinates, d.box_x0, d.box_y0,
-           d.box_x1, d.box_y1, d.head_x, d.head_y, d.head_z, d.centroid_x, d.centroid_y,
-           d.centroid_z, d.visible_fraction, d.distance, d.bearing_deg, d.orientation_deg, d.score,
-           d.mask_value, d.posture, d.head_visible_fraction, d.silhouette
-    FROM detections d
-    LEFT JOIN persons p ON p.id = d.person_id
-    LEFT JOIN tracks t ON t.id = d.track_id
-    WHERE d.frame_id = ?1 ORDER BY d.id)sql");
+  sqlite::Statement select(reader(),
+                           std::string(kSelectDetections) + " WHERE d.frame_id = ?1 ORDER BY d.id");
   select.Bind(1, frame_id);
   std::vector<DetectionRow> detections;
   while (select.Step()) detections.push_back(ReadDetection(select));
-  if (!detections.empty()) ReadHands(reader(), frame_id, detections);
+  std::unordered_map<int64_t, DetectionRow*> by_id;
+  for (DetectionRow& detection : detections) by_id.emplace(detection.id, &detection);
+  if (!detections.empty()) ReadHands(reader(), frame_id, false, by_id);
+  return detections;
+}
+
+std::vector<std::pair<long, DetectionRow>> ProjectDatabase::RecordingDetections(
+    int64_t recording_id, std::optional<DetectionSource> source) const {
+  sqlite::Statement select(reader(), std::string(kSelectDetections) +
+                                         " WHERE f.recording_id = ?1 AND (?2 IS NULL OR d.source "
+                                         "= ?2) ORDER BY f.frame_index, d.id");
+  select.Bind(1, recording_id);
+  if (source) select.Bind(2, ToString(*source));
+  std::vector<std::pair<long, DetectionRow>> detections;
+  while (select.Step())
+    detections.emplace_back(static_cast<long>(select.Int(25)), ReadDetection(select));
+  std::unordered_map<int64_t, DetectionRow*> by_id;
+  for (auto& [frame, detection] : detections) by_id.emplace(detection.id, &detection);
+  if (!detections.empty()) ReadHands(reader(), recording_id, true, by_id);
   return detections;
 }
 

@@ -179,6 +179,35 @@ struct ProjectSummary {
   int64_t hands = 0, annotators = 0, attributes = 0, votes = 0, reference_labels = 0;
 };
 
+// One detection of a `tessera detect` run, ready to be stored (source `detector`).
+struct DetectorDetectionRow {
+  int64_t frame_id = 0;
+  int track = -1;  // index into the run's tracks, -1 = none (an unconfirmed track's detection)
+  PersonObservation observation;    // box, head top, centroid, distance, hands with confidence
+  double score = 0.0;
+  std::vector<uint8_t> silhouette;  // run-length encoded (detection::EncodeRunLength)
+};
+
+// Everything one detector run found in one recording; stored in one transaction.
+struct DetectorRun {
+  int64_t recording_id = 0;
+  std::string detector;  // "own" or "pcl"
+  std::string model_file;
+  std::string options_json = "{}";
+  int tracks = 0;
+  std::vector<DetectorDetectionRow> detections;
+};
+
+struct DetectorRunStored {
+  int64_t run_id = 0;
+  int64_t detections = 0, tracks = 0;
+  int64_t replaced_detections = 0, replaced_tracks = 0;  // of the previous run, now removed
+  // New tracks that took over the person of an old one (docs/detection.md, re-running), and the
+  // persons of old tracks that no new track overlapped (stored only with `force`).
+  std::vector<std::pair<std::string, std::string>> inherited;  // (new track, person code)
+  std::vector<std::string> dropped_persons;
+};
+
 // What the import job adds to a recording's index before it is stored.
 struct RecordingImport {
   std::string person_prefix;                     // prepended to every person code of the recording
@@ -272,6 +301,17 @@ class ProjectDatabase {
   void MergePersons(const std::string& kept, const std::string& absorbed);
   // Moves a person to a subject, created when new; a subject left with no person is removed.
   void SetSubject(const std::string& person_code, const std::string& subject_code);
+
+  // --- detector output (io/db/detector_runs.cc) ---
+  // Replaces the recording's detector detections and tracks by the run's: ground truth stays.
+  // New tracks inherit the persons of the old tracks they overlap most; when an old track with a
+  // person has no successor the run is refused (InputError, nothing changed) unless `force`.
+  DetectorRunStored StoreDetectorRun(const DetectorRun& run, bool force);
+  // Every detection of a recording's frames (of one source when given), with hands, in frame
+  // then id order; the frame's index is `frame_index` of each pair.
+  std::vector<std::pair<long, DetectionRow>> RecordingDetections(
+      int64_t recording_id, std::optional<DetectionSource> source) const;
+  std::vector<SceneObject> SceneObjects(int64_t recording_id) const;
 
   // --- labels (io/db/labels.cc) ---
   // value 1/0 decides; nullopt withdraws the adjudication (false when there was none).

@@ -5,6 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
+#include <sstream>
 #include <system_error>
 
 #include "core/util/error.h"
@@ -78,6 +79,18 @@ void WriteImage(const fs::path& path, const cv::Mat& image) {
     throw InputError(path, std::string("cannot write the image: ") + e.what());
   }
   if (!ok) throw InputError(path, "cannot write the image (unknown extension or no space?)");
+}
+
+std::string ReadTextFile(const std::filesystem::path& path) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) {
+    throw InputError(path, std::filesystem::exists(path, error) ? "is not a file" : "no such file");
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in && !in.eof()) throw InputError(path, "cannot be read");
+  return text.str();
 }
 
 }  // namespace tessera

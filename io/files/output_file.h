@@ -22,6 +22,10 @@ void WriteAtomically(const std::filesystem::path& path,
 // into place when complete.
 void WriteTextFile(const std::filesystem::path& path, const std::string& text);
 
+// The whole of a text file (model files, configs); InputError naming it when it is missing, not a
+// regular file, or cannot be read.
+std::string ReadTextFile(const std::filesystem::path& path);
+
 // Creates `folder` and its parents; InputError naming it when that fails.
 void MakeFolders(const std::filesystem::path& folder);
 

@@ -1,0 +1,253 @@
+#include "app/jobs/detect_job.h"
+
+#include <algorithm>
+#include <chrono>
+#include <mutex>
+#include <nlohmann/json.hpp>
+
+#include "app/jobs/detector_data.h"
+#include "app/jobs/ordered_work.h"
+#include "core/detection/run_length.h"
+#include "core/geometry/backprojection.h"
+#include "core/geometry/floor_fit.h"
+#include "core/util/error.h"
+#include "io/db/project_database.h"
+#include "io/files/detector_model_file.h"
+#include "io/pcl/pcd_file.h"
+
+namespace tessera {
+namespace fs = std::filesystem;
+namespace {
+
+Hand ToHand(const detection::DetectedHand& h) {
+  Hand hand;
+  hand.side = h.side;
+  hand.world = h.world;
+  hand.pixel = h.pixel;
+  hand.confidence = h.confidence;
+  return hand;
+}
+
+// Detectors for the worker threads: each item borrows one and gives it back.
+class DetectorPool {
+ public:
+  DetectorPool(DetectorKind kind, const detection::DetectorModel* model)
+      : kind_(kind), model_(model) {}
+
+  template <typename F>
+  auto With(F&& f) {
+    std::unique_ptr<FrameDetector> detector;
+    {
+      std::lock_guard lock(mutex_);
+      if (!free_.empty()) {
+        detector = std::move(free_.back());
+        free_.pop_back();
+      }
+    }
+    if (!detector) detector = std::make_unique<FrameDetector>(kind_, model_);
+    auto result = f(*detector);
+    std::lock_guard lock(mutex_);
+    free_.push_back(std::move(detector));
+    return result;
+  }
+
+ private:
+  DetectorKind kind_;
+  const detection::DetectorModel* model_;
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<FrameDetector>> free_;
+};
+
+std::optional<detection::DetectorModel> ModelFor(DetectorKind kind, const fs::path& path) {
+  if (kind == DetectorKind::kPcl && path.empty()) return std::nullopt;
+  if (path.empty())
+    throw InputError("--model", "the own detector needs a model file (train-detector)");
+  return ReadDetectorModelFile(path);
+}
+
+DetectorRun RunOf(const RecordingRow& recording, const std::vector<FrameRow>& frames,
+                  const std::vector<std::vector<FoundDetection>>& found,
+                  const tracking::TrackingResult& tracks, const DetectOptions& options) {
+  DetectorRun run;
+  run.recording_id = recording.id;
+  run.detector = DetectorKindName(options.detector);
+  run.model_file = options.model.empty() ? "" : fs::absolute(options.model).string();
+  run.options_json = nlohmann::json{{"threads", options.threads}}.dump();
+  run.tracks = tracks.tracks;
+  for (size_t f = 0; f < frames.size(); ++f) {
+    for (size_t k = 0; k < found[f].size(); ++k) {
+      const FoundDetection& d = found[f][k];
+      DetectorDetectionRow row;
+      row.frame_id = frames[f].id;
+      row.track = tracks.track_of[f][k];
+      row.observation.box = d.box;
+      row.observation.head_top_world = d.head_top;
+      row.observation.centroid_world = d.centroid;
+      row.observation.hands = d.hands;
+      row.score = d.score;
+      row.silhouette = d.silhouette;
+      run.detections.push_back(std::move(row));
+    }
+  }
+  return run;
+}
+
+DetectedRecording DetectRecording(ProjectDatabase& db, const RecordingRow& recording,
+                                  const DetectOptions& options, DetectorPool& pool,
+                                  ProgressSink& progress, int64_t& done, int64_t total,
+                                  const std::stop_token& stop) {
+  FrameFilter filter;
+  filter.recording_id = recording.id;
+  const std::vector<FrameRow> frames = db.Frames(filter);
+  OrderedWork<std::vector<FoundDetection>> work(
+      frames.size(), WorkerThreads(options.threads, frames.size()),
+      [&](size_t i) {
+        const detection::DetectorFrame frame = DecodeForDetector(recording, frames[i]);
+        return pool.With([&](FrameDetector& d) { return d.Detect(frame, true); });
+      },
+      stop);
+  std::vector<std::vector<FoundDetection>> found(frames.size());
+  std::vector<tracking::FrameDetections> positions(frames.size());
+  for (size_t i = 0; i < frames.size(); ++i) {
+    found[i] = work.Take(i);
+    positions[i].timestamp = frames[i].entry.timestamp;
+    for (const FoundDetection& d : found[i]) positions[i].positions.push_back(d.head_top.head<2>());
+    progress.Report("detecting", ++done, total);
+  }
+  ThrowIfStopped(stop);
+  const tracking::TrackingResult tracks = tracking::LinkTracks(positions, options.tracker);
+  const DetectorRun run = RunOf(recording, frames, found, tracks, options);
+  const DetectorRunStored stored = db.StoreDetectorRun(run, options.force);
+  DetectedRecording out;
+  out.recording_id = recording.id;
+  out.frames = static_cast<int64_t>(frames.size());
+  out.detections = stored.detections;
+  out.tracks = stored.tracks;
+  for (const DetectorDetectionRow& d : run.detections)
+    out.hands += static_cast<int64_t>(d.observation.hands.size());
+  out.replaced_detections = stored.replaced_detections;
+  out.replaced_tracks = stored.replaced_tracks;
+  out.inherited = stored.inherited;
+  out.dropped_persons = stored.dropped_persons;
+  return out;
+}
+
+std::vector<fs::path> PcdInputs(const std::vector<fs::path>& inputs) {
+  std::vector<fs::path> files;
+  std::error_code error;
+  for (const fs::path& input : inputs) {
+    if (fs::is_regular_file(input, error)) {
+      files.push_back(input);
+      continue;
+    }
+    if (!fs::is_directory(input, error)) throw InputError(input, "no such file or folder");
+    std::vector<fs::path> found;
+    for (const auto& entry : fs::directory_iterator(input))
+      if (entry.is_regular_file() && entry.path().extension() == ".pcd")
+        found.push_back(entry.path());
+    if (found.empty()) throw InputError(input, "holds no .pcd files");
+    std::sort(found.begin(), found.end());
+    files.insert(files.end(), found.begin(), found.end());
+  }
+  return files;
+}
+
+// A grabber frame as the detector takes it: depth from the cloud's z, intrinsics estimated from
+// the cloud, the floor fitted as the import fits it.
+detection::DetectorFrame FrameOfPcd(const fs::path& file) {
+  const PointCloud cloud = ReadPcd(file);
+  if (!cloud.IsOrganized())
+    throw InputError(file, "is not an organized cloud (a PCL grabber frame is)");
+  const std::optional<Intrinsics> intrinsics = EstimateIntrinsics(cloud);
+  if (!intrinsics) throw InputError(file, "its points are not a pinhole camera's image");
+  std::string why_not;
+  const std::optional<FloorFit> floor = FitFloor(cloud, FloorFitOptions{}, &why_not);
+  if (!floor) throw InputError(file, "no plausible floor is visible (" + why_not + ")");
+  return {DepthOfOrganizedCloud(cloud), RgbOfOrganizedCloud(cloud), *intrinsics,
+          floor->camera_to_world};
+}
+
+}  // namespace
+
+const char* DetectorKindName(DetectorKind kind) {
+  return kind == DetectorKind::kOwn ? "own" : "pcl";
+}
+
+DetectorKind ParseDetectorKind(const std::string& name) {
+  if (name == "own") return DetectorKind::kOwn;
+  if (name == "pcl") return DetectorKind::kPcl;
+  throw InputError("--detector", "'" + name + "' is not own or pcl");
+}
+
+FrameDetector::FrameDetector(DetectorKind kind, const detection::DetectorModel* model)
+    : kind_(kind), model_(model) {
+  if (kind == DetectorKind::kPcl) pcl_.emplace(PclPeopleOptions{});
+}
+
+std::vector<FoundDetection> FrameDetector::Detect(const detection::DetectorFrame& frame,
+                                                  bool silhouettes) {
+  std::vector<FoundDetection> out;
+  if (kind_ == DetectorKind::kPcl) {
+    for (const PclPersonDetection& p :
+         pcl_->Detect(frame.depth, frame.rgb, frame.intrinsics, frame.camera_to_world))
+      out.push_back({p.head_top, p.centroid, p.box, p.confidence, {}, {}});
+    return out;
+  }
+  const detection::DetectorOptions& o = model_->options;
+  const detection::FrameCandidates candidates = detection::ExtractCandidates(frame, o);
+  for (const detection::PersonDetection& d :
+       detection::ClassifyCandidates(candidates, frame.rgb, model_->svm, o)) {
+    FoundDetection f{d.head_top(), d.centroid(), d.box(), d.score, {}, {}};
+    for (const detection::DetectedHand& h : d.hands.hands) f.hands.push_back(ToHand(h));
+    if (silhouettes) {
+      f.silhouette = detection::EncodeRunLength(
+          detection::FullResolutionMask(candidates.grid, d.silhouette, frame.depth, o.silhouette,
+                                        o.candidates.floor_margin, o.candidates.max_height));
+    }
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+DetectResult RunDetect(const DetectOptions& options, ProgressSink& progress,
+                       const std::stop_token& stop) {
+  if (options.threads < 0) throw InputError("--threads", "must be 0 (one per core) or more");
+  const std::optional<detection::DetectorModel> model = ModelFor(options.detector, options.model);
+  auto db = ProjectDatabase::Open(options.project, ProjectDatabase::Access::kWrite);
+  const std::vector<RecordingRow> recordings = DetectorRecordings(db, options.recordings, false);
+  int64_t total = 0;
+  for (const RecordingRow& r : recordings) total += r.frame_count;
+  DetectorPool pool(options.detector, model ? &*model : nullptr);
+  const auto start = std::chrono::steady_clock::now();
+  DetectResult result;
+  int64_t done = 0;
+  for (const RecordingRow& r : recordings) {
+    result.recordings.push_back(DetectRecording(db, r, options, pool, progress, done, total, stop));
+    result.frames += result.recordings.back().frames;
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+std::vector<DetectedCloud> RunDetectFiles(const DetectFilesOptions& options, ProgressSink& progress,
+                                          const std::stop_token& stop) {
+  if (options.threads < 0) throw InputError("--threads", "must be 0 (one per core) or more");
+  const std::optional<detection::DetectorModel> model = ModelFor(options.detector, options.model);
+  const std::vector<fs::path> files = PcdInputs(options.inputs);
+  DetectorPool pool(options.detector, model ? &*model : nullptr);
+  OrderedWork<std::vector<FoundDetection>> work(
+      files.size(), WorkerThreads(options.threads, files.size()),
+      [&](size_t i) {
+        const detection::DetectorFrame frame = FrameOfPcd(files[i]);
+        return pool.With([&](FrameDetector& d) { return d.Detect(frame, false); });
+      },
+      stop);
+  std::vector<DetectedCloud> out;
+  for (size_t i = 0; i < files.size(); ++i) {
+    out.push_back({files[i], work.Take(i)});
+    progress.Report("detecting", static_cast<int64_t>(i + 1), static_cast<int64_t>(files.size()));
+  }
+  return out;
+}
+
+}  // namespace tessera

@@ -1,0 +1,192 @@
+#include "app/jobs/evaluate_detector_job.h"
+
+#include <chrono>
+#include <map>
+#include <set>
+
+#include "app/jobs/detect_job.h"
+#include "app/jobs/detector_data.h"
+#include "app/jobs/ordered_work.h"
+#include "core/detection/detector_model.h"
+#include "core/evaluation/recording_split.h"
+#include "core/util/error.h"
+
+namespace tessera {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+struct Configuration {
+  std::string name;
+  detection::DetectorModel model;
+};
+
+// What every configuration found in one test frame, and how long each took.
+struct FrameOutcome {
+  std::vector<std::vector<evaluation::FoundPerson>> found;
+  std::vector<double> seconds;
+};
+
+std::string ConfigurationName(detection::FeatureKind kind, detection::CoefficientForm form) {
+  std::string name = std::string("own/") + detection::FeatureKindName(kind);
+  if (form == detection::CoefficientForm::kMagnitude) name += "/magnitude";
+  return name;
+}
+
+// Splits the recordings, by their persons (the ground truth's codes).
+std::vector<bool> Split(const ProjectDatabase& db, const std::vector<RecordingRow>& recordings,
+                        const EvaluateDetectorOptions& o) {
+  std::vector<std::vector<std::string>> persons;
+  for (const RecordingRow& r : recordings) {
+    std::set<std::string> codes;
+    for (const auto& [frame, list] : RecordingTruth(db, r.id))
+      for (const evaluation::TruthPerson& p : list) codes.insert(p.person);
+    persons.emplace_back(codes.begin(), codes.end());
+  }
+  return evaluation::SplitRecordingsByPerson(persons, o.test_share, o.seed);
+}
+
+std::vector<Configuration> Train(const LabelledCandidates& data, const EvaluateDetectorOptions& o,
+                                 EvaluateDetectorResult& result, ProgressSink& progress,
+                                 const std::stop_token& stop) {
+  std::vector<Configuration> out;
+  if (!o.own) return out;
+  for (const detection::CoefficientForm form : o.forms) {
+    for (const detection::FeatureKind kind : o.features) {
+      Configuration c{ConfigurationName(kind, form), {}};
+      progress.Report("training " + c.name, static_cast<int64_t>(out.size()), 0);
+      c.model.options = o.detector;
+      c.model.options.features.kind = kind;
+      c.model.options.features.form = form;
+      detection::SvmTrainingOptions svm = o.svm;
+      svm.threads = o.threads;
+      EvaluatedDetector e;
+      e.name = c.name;
+      e.svm = TrainDetectorSvm(data, c.model.options.features, svm, stop);
+      c.model.svm = e.svm.svm;
+      result.detectors.push_back(std::move(e));
+      out.push_back(std::move(c));
+    }
+  }
+  return out;
+}
+
+FrameOutcome TestFrame(const FrameSelection& f, const std::vector<Configuration>& configs,
+                       PclPeopleDetector* pcl) {
+  const detection::DetectorFrame frame = DecodeForDetector(*f.recording, f.frame);
+  FrameOutcome out;
+  const auto start = Clock::now();
+  const detection::FrameCandidates candidates = detection::ExtractCandidates(
+      frame, configs.empty() ? detection::DetectorOptions{} : configs.front().model.options);
+  const double shared = Since(start);
+  for (const Configuration& c : configs) {
+    const auto t = Clock::now();
+    std::vector<evaluation::FoundPerson> found;
+    for (const detection::PersonDetection& d :
+         detection::ClassifyCandidates(candidates, frame.rgb, c.model.svm, c.model.options)) {
+      evaluation::FoundPerson p;
+      p.head_top = d.head_top();
+      for (const detection::DetectedHand& h : d.hands.hands) p.hands.push_back(h.world);
+      found.push_back(p);
+    }
+    out.found.push_back(std::move(found));
+    out.seconds.push_back(shared + Since(t));
+  }
+  if (pcl != nullptr) {
+    const auto t = Clock::now();
+    std::vector<evaluation::FoundPerson> found;
+    for (const PclPersonDetection& d :
+         pcl->Detect(frame.depth, frame.rgb, frame.intrinsics, frame.camera_to_world))
+      found.push_back({d.head_top, {}});
+    out.found.push_back(std::move(found));
+    out.seconds.push_back(Since(t));
+  }
+  return out;
+}
+
+}  // namespace
+
+void EvaluateDetectorOptions::Check() const {
+  if (!own && !pcl) throw std::invalid_argument("--detector names no detector");
+  if (own && (features.empty() || forms.empty()))
+    throw std::invalid_argument("--features names no configuration");
+  if (!(test_share > 0.0 && test_share < 1.0))
+    throw std::invalid_argument("the test share must lie between 0 and 1");
+  if (frame_step < 1) throw std::invalid_argument("--frame-step must be at least 1");
+  if (threads < 0) throw std::invalid_argument("--threads must be 0 (one per core) or more");
+}
+
+EvaluateDetectorResult RunEvaluateDetector(const EvaluateDetectorOptions& options,
+                                           ProgressSink& progress, const std::stop_token& stop) {
+  try {
+    options.Check();
+  } catch (const std::invalid_argument& e) {
+    throw InputError("options", e.what());
+  }
+  const auto start = Clock::now();
+  const auto db = ProjectDatabase::Open(options.project, ProjectDatabase::Access::kRead);
+  const std::vector<RecordingRow> recordings = DetectorRecordings(db, {}, /*need_truth=*/true);
+  const std::vector<bool> test = Split(db, recordings, options);
+  std::vector<RecordingRow> train_side, test_side;
+  EvaluateDetectorResult result;
+  for (size_t i = 0; i < recordings.size(); ++i) {
+    (test[i] ? test_side : train_side).push_back(recordings[i]);
+    (test[i] ? result.test_recordings : result.train_recordings).push_back(recordings[i].id);
+  }
+  if (train_side.empty() || test_side.empty())
+    throw InputError(options.project,
+                     "needs at least two recordings with ground truth for a "
+                     "split by recording (has " +
+                         std::to_string(recordings.size()) + ")");
+  const LabelledCandidates data =
+      CollectCandidates(db, SelectFrames(db, train_side, options.frame_step), options.detector,
+                        options.criteria.head_radius, options.threads, progress, stop);
+  result.train_frames = data.frames;
+  result.candidates = static_cast<int64_t>(data.labels.size());
+  result.positives = data.positives();
+  result.on_mannequins = data.on_mannequins;
+  if (options.own && (result.positives == 0 || result.positives == result.candidates))
+    throw InputError(options.project,
+                     "the training recordings gave no person candidates, or "
+                     "nothing else: both are needed");
+  const std::vector<Configuration> configs = Train(data, options, result, progress, stop);
+  if (options.pcl) result.detectors.push_back({"pcl", {}, 0.0, {}});
+
+  const std::vector<FrameSelection> frames = SelectFrames(db, test_side, options.frame_step);
+  std::map<int64_t, std::map<long, std::vector<evaluation::TruthPerson>>> truth;
+  std::map<int64_t, std::vector<SceneObject>> objects;
+  for (const RecordingRow& r : test_side) {
+    truth[r.id] = RecordingTruth(db, r.id);
+    objects[r.id] = db.SceneObjects(r.id);
+  }
+  OrderedWork<FrameOutcome> work(
+      frames.size(), WorkerThreads(options.threads, frames.size()),
+      [&](size_t i) {
+        thread_local std::unique_ptr<PclPeopleDetector> pcl;
+        if (options.pcl && !pcl) pcl = std::make_unique<PclPeopleDetector>(PclPeopleOptions{});
+        return TestFrame(frames[i], configs, options.pcl ? pcl.get() : nullptr);
+      },
+      stop);
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const FrameOutcome outcome = work.Take(i);
+    const FrameSelection& f = frames[i];
+    evaluation::FrameTruth frame_truth{
+        f.recording->name, truth[f.recording->id][f.frame.entry.index], objects[f.recording->id]};
+    for (size_t k = 0; k < outcome.found.size(); ++k) {
+      result.detectors[k].tally.Add(frame_truth, outcome.found[k], options.criteria);
+      result.detectors[k].seconds_per_frame += outcome.seconds[k];
+    }
+    progress.Report("testing", static_cast<int64_t>(i + 1), static_cast<int64_t>(frames.size()));
+  }
+  result.test_frames = static_cast<int64_t>(frames.size());
+  for (EvaluatedDetector& d : result.detectors)
+    d.seconds_per_frame /= static_cast<double>(std::max<int64_t>(1, result.test_frames));
+  result.seconds = Since(start);
+  return result;
+}
+
+}  // namespace tessera
