@@ -171,6 +171,9 @@ void PrintResult(const EvaluateDetectorResult& r) {
     times.push_back(text);
   }
   Row("detections on mannequins", on_mannequins);
+  for (const EvaluatedDetector& d : r.detectors)
+    if (d.name.rfind("pcl", 0) == 0)
+      std::printf("  (%s: HOG confidence at least %.1f)\n", d.name.c_str(), d.pcl_threshold);
   Row("detections on dolls", on_dolls);
   std::printf("\n");
   Row("time per frame", times);

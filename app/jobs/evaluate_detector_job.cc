@@ -1,6 +1,7 @@
 #include "app/jobs/evaluate_detector_job.h"
 
 #include <chrono>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -25,11 +26,50 @@ struct Configuration {
   detection::DetectorModel model;
 };
 
-// What every configuration found in one test frame, and how long each took.
+// What every configuration found in one test frame, and how long each took; PCL's detections
+// with their confidence, before any threshold.
 struct FrameOutcome {
   std::vector<std::vector<evaluation::FoundPerson>> found;
   std::vector<double> seconds;
+  std::vector<PclPersonDetection> pcl;
+  double pcl_seconds = 0.0;
 };
+
+PclPeopleDetector& ThreadPcl() {
+  thread_local PclPeopleDetector pcl([] {
+    PclPeopleOptions o;
+    o.min_confidence = -std::numeric_limits<double>::infinity();
+    return o;
+  }());
+  return pcl;
+}
+
+std::vector<evaluation::FoundPerson> AboveThreshold(const std::vector<PclPersonDetection>& all,
+                                                    double threshold) {
+  std::vector<evaluation::FoundPerson> out;
+  for (const PclPersonDetection& d : all)
+    if (d.confidence >= threshold) out.push_back({d.head_top, {}});
+  return out;
+}
+
+// PCL's threshold on its HOG confidence, chosen as the own detector's C and gamma are: the best
+// F1 of the headline category on the training side (a grid of 0.1 from -3 to 2).
+double TuneThreshold(const std::vector<evaluation::FrameTruth>& truth,
+                     const std::vector<std::vector<PclPersonDetection>>& found,
+                     const evaluation::DetectionCriteria& criteria) {
+  double best = -1.5, best_f1 = -1.0;
+  for (int step = -30; step <= 20; ++step) {
+    const double threshold = step / 10.0;
+    evaluation::DetectionTally tally;
+    for (size_t i = 0; i < truth.size(); ++i)
+      tally.Add(truth[i], AboveThreshold(found[i], threshold), criteria);
+    if (tally.F1Main() > best_f1) {
+      best_f1 = tally.F1Main();
+      best = threshold;
+    }
+  }
+  return best;
+}
 
 std::string ConfigurationName(detection::FeatureKind kind, detection::CoefficientForm form) {
   std::string name = std::string("own/") + detection::FeatureKindName(kind);
@@ -76,7 +116,7 @@ std::vector<Configuration> Train(const LabelledCandidates& data, const EvaluateD
 }
 
 FrameOutcome TestFrame(const FrameSelection& f, const std::vector<Configuration>& configs,
-                       PclPeopleDetector* pcl) {
+                       bool pcl) {
   const detection::DetectorFrame frame = DecodeForDetector(*f.recording, f.frame);
   FrameOutcome out;
   const auto start = Clock::now();
@@ -96,16 +136,52 @@ FrameOutcome TestFrame(const FrameSelection& f, const std::vector<Configuration>
     out.found.push_back(std::move(found));
     out.seconds.push_back(shared + Since(t));
   }
-  if (pcl != nullptr) {
+  if (pcl) {
     const auto t = Clock::now();
-    std::vector<evaluation::FoundPerson> found;
-    for (const PclPersonDetection& d :
-         pcl->Detect(frame.depth, frame.rgb, frame.intrinsics, frame.camera_to_world))
-      found.push_back({d.head_top, {}});
-    out.found.push_back(std::move(found));
-    out.seconds.push_back(Since(t));
+    out.pcl = ThreadPcl().Detect(frame.depth, frame.rgb, frame.intrinsics, frame.camera_to_world);
+    out.pcl_seconds = Since(t);
   }
   return out;
+}
+
+using TruthByFrame = std::map<int64_t, std::map<long, std::vector<evaluation::TruthPerson>>>;
+
+// The ground truth and scene objects of the recordings' frames.
+std::vector<evaluation::FrameTruth> TruthOfFrames(const ProjectDatabase& db,
+                                                  const std::vector<FrameSelection>& frames) {
+  TruthByFrame truth;
+  std::map<int64_t, std::vector<SceneObject>> objects;
+  std::vector<evaluation::FrameTruth> out;
+  for (const FrameSelection& f : frames) {
+    const int64_t id = f.recording->id;
+    if (truth.count(id) == 0) {
+      truth[id] = RecordingTruth(db, id);
+      objects[id] = db.SceneObjects(id);
+    }
+    out.push_back({f.recording->name, truth[id][f.frame.entry.index], objects[id]});
+  }
+  return out;
+}
+
+// PCL on the training frames, for its threshold.
+double TunePcl(const std::vector<FrameSelection>& frames,
+               const std::vector<evaluation::FrameTruth>& truth, const EvaluateDetectorOptions& o,
+               ProgressSink& progress, const std::stop_token& stop) {
+  OrderedWork<std::vector<PclPersonDetection>> work(
+      frames.size(), WorkerThreads(o.threads, frames.size()),
+      [&](size_t i) {
+        const detection::DetectorFrame frame =
+            DecodeForDetector(*frames[i].recording, frames[i].frame);
+        return ThreadPcl().Detect(frame.depth, frame.rgb, frame.intrinsics, frame.camera_to_world);
+      },
+      stop);
+  std::vector<std::vector<PclPersonDetection>> found;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    found.push_back(work.Take(i));
+    progress.Report("PCL on the training frames", static_cast<int64_t>(i + 1),
+                    static_cast<int64_t>(frames.size()));
+  }
+  return TuneThreshold(truth, found, o.criteria);
 }
 
 }  // namespace
@@ -142,9 +218,10 @@ EvaluateDetectorResult RunEvaluateDetector(const EvaluateDetectorOptions& option
                      "needs at least two recordings with ground truth for a "
                      "split by recording (has " +
                          std::to_string(recordings.size()) + ")");
+  const std::vector<FrameSelection> train_frames = SelectFrames(db, train_side, options.frame_step);
   const LabelledCandidates data =
-      CollectCandidates(db, SelectFrames(db, train_side, options.frame_step), options.detector,
-                        options.criteria.head_radius, options.threads, progress, stop);
+      CollectCandidates(db, train_frames, options.detector, options.criteria.head_radius,
+                        options.threads, progress, stop);
   result.train_frames = data.frames;
   result.candidates = static_cast<int64_t>(data.labels.size());
   result.positives = data.positives();
@@ -154,31 +231,29 @@ EvaluateDetectorResult RunEvaluateDetector(const EvaluateDetectorOptions& option
                      "the training recordings gave no person candidates, or "
                      "nothing else: both are needed");
   const std::vector<Configuration> configs = Train(data, options, result, progress, stop);
-  if (options.pcl) result.detectors.push_back({"pcl", {}, 0.0, {}});
+  if (options.pcl) {
+    const double tuned =
+        TunePcl(train_frames, TruthOfFrames(db, train_frames), options, progress, stop);
+    result.detectors.push_back({"pcl", {}, 0.0, {}, PclPeopleOptions{}.min_confidence});
+    result.detectors.push_back({"pcl/tuned", {}, 0.0, {}, tuned});
+  }
 
   const std::vector<FrameSelection> frames = SelectFrames(db, test_side, options.frame_step);
-  std::map<int64_t, std::map<long, std::vector<evaluation::TruthPerson>>> truth;
-  std::map<int64_t, std::vector<SceneObject>> objects;
-  for (const RecordingRow& r : test_side) {
-    truth[r.id] = RecordingTruth(db, r.id);
-    objects[r.id] = db.SceneObjects(r.id);
-  }
+  const std::vector<evaluation::FrameTruth> truth = TruthOfFrames(db, frames);
   OrderedWork<FrameOutcome> work(
       frames.size(), WorkerThreads(options.threads, frames.size()),
-      [&](size_t i) {
-        thread_local std::unique_ptr<PclPeopleDetector> pcl;
-        if (options.pcl && !pcl) pcl = std::make_unique<PclPeopleDetector>(PclPeopleOptions{});
-        return TestFrame(frames[i], configs, options.pcl ? pcl.get() : nullptr);
-      },
-      stop);
+      [&](size_t i) { return TestFrame(frames[i], configs, options.pcl); }, stop);
   for (size_t i = 0; i < frames.size(); ++i) {
     const FrameOutcome outcome = work.Take(i);
-    const FrameSelection& f = frames[i];
-    evaluation::FrameTruth frame_truth{
-        f.recording->name, truth[f.recording->id][f.frame.entry.index], objects[f.recording->id]};
-    for (size_t k = 0; k < outcome.found.size(); ++k) {
-      result.detectors[k].tally.Add(frame_truth, outcome.found[k], options.criteria);
+    size_t k = 0;
+    for (; k < outcome.found.size(); ++k) {
+      result.detectors[k].tally.Add(truth[i], outcome.found[k], options.criteria);
       result.detectors[k].seconds_per_frame += outcome.seconds[k];
+    }
+    for (; k < result.detectors.size(); ++k) {
+      EvaluatedDetector& d = result.detectors[k];
+      d.tally.Add(truth[i], AboveThreshold(outcome.pcl, d.pcl_threshold), options.criteria);
+      d.seconds_per_frame += outcome.pcl_seconds;
     }
     progress.Report("testing", static_cast<int64_t>(i + 1), static_cast<int64_t>(frames.size()));
   }

@@ -35,11 +35,14 @@ struct EvaluateDetectorOptions {
 };
 
 struct EvaluatedDetector {
-  std::string name;  // "own/frontal", "own/width/magnitude", "pcl"
+  // "own/frontal", "own/width/magnitude"; "pcl" with PCL's example threshold on the HOG
+  // confidence, "pcl/tuned" with the threshold of the best F1 on the training side.
+  std::string name;
   evaluation::DetectionTally tally;
   double seconds_per_frame = 0.0;  // one thread, decoding not included
   // The own detector's SVM (C, gamma and the cross-validation grid of its training).
   detection::SvmTrainingResult svm;
+  double pcl_threshold = 0.0;  // the PCL variants' minimum HOG confidence
 };
 
 struct EvaluateDetectorResult {

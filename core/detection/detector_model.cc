@@ -48,7 +48,10 @@ void VisitOptions(Options& o, Visit&& visit) {
   visit("silhouette", "neighbour_distance", s.neighbour_distance, 0.0, 1.0);
   visit("silhouette", "neighbour_distance_per_m2", s.neighbour_distance_per_m2, 0.0, 1.0);
   visit("silhouette", "head_distance", s.head_distance, 0.1, 10.0);
-  visit("silhouette", "depth_extent", s.depth_extent, 0.0, 10.0);
+  visit("silhouette", "depth_behind", s.depth_behind, 0.0, 10.0);
+  visit("silhouette", "depth_in_front", s.depth_in_front, 0.0, 10.0);
+  visit("silhouette", "lateral_extent", s.lateral_extent, 0.0, 10.0);
+  visit("silhouette", "above_head", s.above_head, 0.0, 10.0);
   auto& h = o.hands;
   visit("hands", "alpha", h.alpha, 0.0, kHuge);
   visit("hands", "beta", h.beta, 0.0, kHuge);

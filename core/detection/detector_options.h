@@ -78,9 +78,15 @@ struct SilhouetteOptions {
   double neighbour_distance = 0.06;
   double neighbour_distance_per_m2 = 0.006;
   double head_distance = 2.1;  // c2 (Eq. 7): region point to the head top
-  // And at most this far from the head top along x: a person is not deeper than an arm reaching
-  // forward, and a wall just behind someone would otherwise join the silhouette.
-  double depth_extent = 0.6;
+  // And along x at most `depth_behind` behind the head top (a back, a ponytail) and
+  // `depth_in_front` in front of it (an arm pointing at the sensor): a wall or sofa just behind
+  // someone would otherwise join the silhouette.
+  double depth_behind = 0.4;
+  double depth_in_front = 0.9;
+  // And at most this far from the head top across the line of sight (an arm's span), and this
+  // far above it (a raised hand): a wall or a cupboard beside a person stays out.
+  double lateral_extent = 1.0;
+  double above_head = 0.5;
 };
 
 // Sec. 4.1 and 4.2: hands on the silhouette.

@@ -51,6 +51,25 @@ void AddCellColours(const cv::Mat& rgb, const DepthGrid& g, uint32_t i, const Ha
   }
 }
 
+// A hand in the face's shadow (or the light's) falls into a class next to the face's: each class
+// next to a skin class (one hue or saturation bin away, hue wrapping round) gets half its weight.
+std::vector<double> Spread(const std::vector<double>& weight, const HandOptions& o) {
+  std::vector<double> out = weight;
+  for (int h = 0; h < o.hue_bins; ++h) {
+    for (int s = 0; s < o.saturation_bins; ++s) {
+      double best = 0.0;
+      for (const auto& [dh, ds] : {std::pair{-1, 0}, {1, 0}, {0, -1}, {0, 1}}) {
+        const int nh = (h + dh + o.hue_bins) % o.hue_bins, ns = s + ds;
+        if (ns < 0 || ns >= o.saturation_bins) continue;
+        best = std::max(best, weight[static_cast<size_t>(nh * o.saturation_bins + ns)]);
+      }
+      double& w = out[static_cast<size_t>(h * o.saturation_bins + s)];
+      w = std::max(w, 0.5 * best);
+    }
+  }
+  return out;
+}
+
 // The face histogram's skin classes (fullest first until skin_share of the face's pixels) as a
 // per-class weight S / max(S); empty when the face has no classified pixel.
 std::vector<double> SkinWeights(const std::vector<int>& face_classes, const HandOptions& o) {
@@ -76,7 +95,7 @@ std::vector<double> SkinWeights(const std::vector<int>& face_classes, const Hand
     taken += count[static_cast<size_t>(c)];
     weight[static_cast<size_t>(c)] = count[static_cast<size_t>(c)] / max_count;
   }
-  return weight;
+  return Spread(weight, o);
 }
 
 // M_hand averaged over each pixel's 3 x 3 neighbours in the silhouette: the depth noise of a
@@ -176,14 +195,17 @@ HandResult DetectHands(const DepthGrid& g, const HeadCandidate& head, const Silh
   HandResult result;
   if (sil.Empty()) return result;
   const Frame2d frame(sil.centroid);
+  const Eigen::Vector2d axis_xy = sil.centroid.head<2>();
   const double shoulders = ShoulderWidth(g, sil, head.head_top, frame, o.shoulder_depth);
   result.width_ratio = head.head_width > 0.0 ? shoulders / head.head_width : 0.0;
   result.frontal = result.width_ratio >= o.frontal_width_ratio;
   if (!result.frontal) return result;
   const double head_lateral = frame.Lateral(head.head_top.x(), head.head_top.y());
   const double face_bottom = head.head_top.z() - head_height;
+  // The head, chin and neck are no hand: down to 1.5 theta_h below the top, the head's width.
+  const double neck_bottom = head.head_top.z() - 1.5 * head_height;
   auto is_head = [&](uint32_t i) {
-    return g.z[i] >= face_bottom &&
+    return g.z[i] >= neck_bottom &&
            std::abs(frame.Lateral(g.x[i], g.y[i]) - head_lateral) <= 0.5 * head.head_width;
   };
   // The face proper: below the hairline, the middle half of the head's width.
@@ -207,7 +229,7 @@ HandResult DetectHands(const DepthGrid& g, const HeadCandidate& head, const Silh
   for (size_t k = 0; k < sil.pixels.size(); ++k) {
     const uint32_t i = sil.pixels[k];
     if (is_head(i) || g.z[i] < o.min_height) continue;
-    const double d = std::hypot(g.x[i] - sil.centroid.x(), g.y[i] - sil.centroid.y());
+    const double d = std::hypot(g.x[i] - axis_xy.x(), g.y[i] - axis_xy.y());
     const double s = skin.empty() || classes[k] < 0 ? 0.0 : skin[static_cast<size_t>(classes[k])];
     raw[k] = o.alpha * d + o.beta * s;
   }

@@ -43,7 +43,8 @@ std::vector<PersonDetection> ClassifyCandidates(const FrameCandidates& frame, co
   }
   std::vector<std::pair<int, int>> seeds;
   for (const PersonDetection& d : out) seeds.emplace_back(d.head.top_u, d.head.top_v);
-  std::vector<Silhouette> silhouettes = GrowSilhouettes(frame.grid, seeds, options.silhouette);
+  std::vector<Silhouette> silhouettes =
+      GrowSilhouettes(frame.grid, seeds, options.silhouette, &frame.slices.label);
   for (size_t k = 0; k < out.size(); ++k) {
     out[k].silhouette = std::move(silhouettes[k]);
     if (options.find_hands)

@@ -42,7 +42,8 @@ Silhouette GrowSilhouette(const DepthGrid& grid, int top_u, int top_v,
 
 std::vector<Silhouette> GrowSilhouettes(const DepthGrid& grid,
                                         const std::vector<std::pair<int, int>>& seeds,
-                                        const SilhouetteOptions& options) {
+                                        const SilhouetteOptions& options,
+                                        const std::vector<uint8_t>* slice_labels) {
   std::vector<Silhouette> out(seeds.size());
   thread_local std::vector<int32_t> owner;
   owner.assign(grid.usable.size(), -1);
@@ -59,6 +60,13 @@ std::vector<Silhouette> GrowSilhouettes(const DepthGrid& grid,
     queue.emplace_back(static_cast<uint32_t>(i), static_cast<int32_t>(r));
   }
   const double c2 = options.head_distance * options.head_distance;
+  // Per region: the unit vector across the line of sight to its head top.
+  std::vector<Eigen::Vector2d> across(seeds.size(), Eigen::Vector2d::Zero());
+  for (size_t r = 0; r < seeds.size(); ++r) {
+    const size_t i = seed_index[r];
+    const Eigen::Vector2d sight(grid.x[i], grid.y[i]);
+    if (sight.norm() > 0.0) across[r] = Eigen::Vector2d(-sight.y(), sight.x()).normalized();
+  }
   const int du[4] = {-1, 1, 0, 0}, dv[4] = {0, 0, -1, 1};
   for (size_t next = 0; next < queue.size(); ++next) {
     const auto [a, r] = queue[next];
@@ -73,8 +81,13 @@ std::vector<Silhouette> GrowSilhouettes(const DepthGrid& grid,
       if (!grid.Inside(nu, nv)) continue;
       const size_t b = grid.Index(nu, nv);
       if (owner[b] >= 0 || !grid.usable[b]) continue;
+      if (slice_labels != nullptr && (*slice_labels)[b] > (*slice_labels)[seed]) continue;
       if (Distance2(grid, a, b) >= c1 || Distance2(grid, seed, b) >= c2) continue;
-      if (std::abs(grid.x[b] - grid.x[seed]) > options.depth_extent) continue;
+      const double behind = grid.x[b] - grid.x[seed];
+      if (behind > options.depth_behind || -behind > options.depth_in_front) continue;
+      if (grid.z[b] > grid.z[seed] + options.above_head) continue;
+      const Eigen::Vector2d offset(grid.x[b] - grid.x[seed], grid.y[b] - grid.y[seed]);
+      if (std::abs(offset.dot(across[static_cast<size_t>(r)])) > options.lateral_extent) continue;
       owner[b] = r;
       queue.emplace_back(static_cast<uint32_t>(b), r);
     }

@@ -14,7 +14,7 @@ namespace tessera::detection {
 
 // The silhouette M of Sec. 4: grid pixels grown from the head top over the 4-neighbourhood,
 // each within c1 of the region pixel it was reached from (Eq. 6) and within c2 of the head top
-// (Eq. 7), and within depth_extent of it along x. It grows over every usable pixel rather than
+// (Eq. 7), and within depth_behind / depth_in_front of it along x. It grows over every usable pixel rather than
 // the candidate's slice only, so a person whose body the histogram cut into two slices stays
 // whole; the distance tests keep the background out, and the floor is not usable.
 struct Silhouette {
@@ -32,9 +32,14 @@ Silhouette GrowSilhouette(const DepthGrid& grid, int top_u, int top_v,
 // tops at once: a pixel two persons could both reach (hands touching, one person behind
 // another) goes to the one that reaches it in fewer steps, instead of both silhouettes taking
 // both persons. Seeds are (u, v) grid pixels; the result is in their order.
+// With `slice_labels` (DepthSlices::label), a region grows only over the binary image of its
+// seed's slice and the slices in front of it (as the paper grows M on I, with an arm pointing at
+// the sensor allowed to reach nearer): a wall or sofa just behind a person, which the distance
+// tests let through, is another slice.
 std::vector<Silhouette> GrowSilhouettes(const DepthGrid& grid,
                                         const std::vector<std::pair<int, int>>& seeds,
-                                        const SilhouetteOptions& options);
+                                        const SilhouetteOptions& options,
+                                        const std::vector<uint8_t>* slice_labels = nullptr);
 
 // The silhouette on the full-resolution depth image: a pixel is the person's when the grid
 // pixel it falls into is, its depth is usable and its point lies within c1 of that grid pixel's

@@ -128,7 +128,8 @@ void DetectionTally::Add(const FrameTruth& truth, const std::vector<FoundPerson>
     }
     if (!right) continue;
     const TruthPerson& p = truth.persons[static_cast<size_t>(match[j])];
-    if (!Frontal(p, c) || !p.centroid) continue;
+    // Hands are judged on frontal persons whose face is seen: the skin cue starts from the face.
+    if (!Frontal(p, c) || !p.centroid || CategoryOf(p, c) == PersonCategory::kOccluded) continue;
     for (const Hand& h : p.hands) {
       if (!h.world || !h.visible.value_or(false)) continue;
       if ((h.world->head<2>() - p.centroid->head<2>()).norm() < c.hand_axis_distance) continue;

@@ -2,6 +2,7 @@
 // in few translation units).
 #include "io/pcl/pcl_people_detector.h"
 
+#include <pcl/console/print.h>
 #include <pcl/people/ground_based_people_detection_app.h>
 #include <pcl/point_types.h>
 
@@ -10,6 +11,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <mutex>
 #include <thread>
 
 #include "core/util/error.h"
@@ -48,6 +50,10 @@ std::filesystem::path WriteBuiltInSvm() {
 PclPeopleDetector::PclPeopleDetector(const PclPeopleOptions& options,
                                      const std::filesystem::path& svm_file)
     : impl_(std::make_unique<Impl>()) {
+  // PCL prints "Cluster indices have not been set!" for every frame without a cluster; Tessera
+  // reports what matters itself (pcd_file.cc silences PCL the same way).
+  static std::once_flag once;
+  std::call_once(once, [] { pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS); });
   impl_->options = options;
   std::error_code error;
   if (svm_file.empty()) {
