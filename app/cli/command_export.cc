@@ -186,7 +186,7 @@ void PrintCounts(const std::string& name, const PointCountSummary& c) {
 void PrintSummary(const DatasetSummary& s, bool all_persons) {
   std::printf("dataset %s (schema %d, %s)\n  from %s\n", s.file.c_str(), s.schema_version,
               s.tool_version.c_str(), s.source_project.c_str());
-  std::printf("  %lld samples of %lld persons (%lld subjects), %lld cut out by instance masks\n",
+  std::printf("  %lld samples of %lld persons (%lld subjects), %lld cut out by masks (instance or detector silhouette)\n",
               static_cast<long long>(s.samples), static_cast<long long>(s.persons),
               static_cast<long long>(s.subjects), static_cast<long long>(s.from_mask));
   std::printf("\n  %-16s %27s   %27s\n", "labels", "samples: yes   no  few  tie",

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/detection/run_length.h"
 #include "core/geometry/person_sample.h"
 #include "core/util/error.h"
 #include "io/files/output_file.h"
@@ -39,7 +40,15 @@ DatasetSample MetadataOf(const ExportFrame& frame, const DetectionRow& d) {
 }
 
 PersonRegion RegionOf(const DetectionRow& d) {
-  return {d.mask_value, d.observation.box, d.observation.centroid_world,
+  cv::Mat silhouette;
+  if (!d.silhouette.empty()) {
+    try {
+      silhouette = detection::DecodeRunLength(d.silhouette);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("detection " + std::to_string(d.id), std::string("silhouette: ") + e.what());
+    }
+  }
+  return {silhouette, d.mask_value, d.observation.box, d.observation.centroid_world,
           d.observation.head_top_world};
 }
 

@@ -10,17 +10,89 @@ namespace {
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
-void SetPoint(DepthGrid& g, size_t i, double u, double v, double depth, double floor_margin,
-              double max_height) {
+// Grid pixels carry their depth and the image pixel it came from until the end; the world points
+// are computed once, for the pixels that are left (MakeDepthGrid).
+struct RawGrid {
+  std::vector<float> u, v;  // image pixel of the point
+};
+
+void ComputePoints(DepthGrid& g, const RawGrid& raw, double floor_margin, double max_height) {
   const Intrinsics& k = g.intrinsics;
-  const Eigen::Vector3d camera((u - k.cx) * depth / k.fx, (v - k.cy) * depth / k.fy, depth);
-  const Eigen::Vector3d p =
-      g.camera_to_world.topLeftCorner<3, 3>() * camera + g.camera_to_world.topRightCorner<3, 1>();
-  g.x[i] = p.x();
-  g.y[i] = p.y();
-  g.z[i] = p.z();
-  g.range[i] = depth;
-  g.usable[i] = p.z() > floor_margin && p.z() < max_height ? 1 : 0;
+  const Eigen::Matrix3d r = g.camera_to_world.topLeftCorner<3, 3>();
+  const Eigen::Vector3d t = g.camera_to_world.topRightCorner<3, 1>();
+  // a = (u - cx) / fx and b = (v - cy) / fy of every image column and row, divided once.
+  std::vector<double> column(static_cast<size_t>(k.width)), row(static_cast<size_t>(k.height));
+  for (size_t u = 0; u < column.size(); ++u) column[u] = (static_cast<double>(u) - k.cx) / k.fx;
+  for (size_t v = 0; v < row.size(); ++v) row[v] = (static_cast<double>(v) - k.cy) / k.fy;
+  for (size_t i = 0; i < g.range.size(); ++i) {
+    const double d = g.range[i];
+    if (!(d > 0.0)) continue;
+    // World = d (r (a, b, 1)) + t.
+    const double a = column[static_cast<size_t>(raw.u[i])], b = row[static_cast<size_t>(raw.v[i])];
+    const double x = d * (r(0, 0) * a + r(0, 1) * b + r(0, 2)) + t.x();
+    const double y = d * (r(1, 0) * a + r(1, 1) * b + r(1, 2)) + t.y();
+    const double z = d * (r(2, 0) * a + r(2, 1) * b + r(2, 2)) + t.z();
+    g.x[i] = x;
+    g.y[i] = y;
+    g.z[i] = z;
+    g.usable[i] = z > floor_margin && z < max_height ? 1 : 0;
+  }
+}
+
+// The nearest point of each step x step block: a person in front of the background keeps its
+// outline.
+void NearestOfBlocks(const cv::Mat& depth, DepthGrid& g, RawGrid& raw) {
+  const int step = g.step;
+  if (step == 2 && depth.cols % 2 == 0 && depth.rows % 2 == 0) {
+    // The usual grid, without the inner loops: the nearest of four pixels.
+    for (int gv = 0; gv < g.height; ++gv) {
+      const float* r0 = depth.ptr<float>(2 * gv);
+      const float* r1 = depth.ptr<float>(2 * gv + 1);
+      double* out = &g.range[g.Index(0, gv)];
+      float* out_u = &raw.u[g.Index(0, gv)];
+      float* out_v = &raw.v[g.Index(0, gv)];
+      constexpr float kInf = std::numeric_limits<float>::infinity();
+      // Missing depth (NaN, 0) compares as infinitely far; written without branches.
+      auto depth_or_inf = [](float x) { return x > 0.0f ? x : kInf; };
+      for (int gu = 0; gu < g.width; ++gu) {
+        const int u = 2 * gu;
+        const float a = depth_or_inf(r0[u]), b = depth_or_inf(r0[u + 1]);
+        const float c = depth_or_inf(r1[u]), d = depth_or_inf(r1[u + 1]);
+        const float top = std::min(a, b), bottom = std::min(c, d);
+        const float best = std::min(top, bottom);
+        if (best == kInf) continue;
+        const bool lower = bottom < top;
+        const bool right = lower ? d < c : b < a;
+        out[gu] = best;
+        out_u[gu] = static_cast<float>(u + (right ? 1 : 0));
+        out_v[gu] = static_cast<float>(2 * gv + (lower ? 1 : 0));
+      }
+    }
+    return;
+  }
+  for (int gv = 0; gv < g.height; ++gv) {
+    const int v_end = std::min((gv + 1) * step, depth.rows);
+    for (int gu = 0; gu < g.width; ++gu) {
+      float best = std::numeric_limits<float>::infinity();
+      int bu = 0, bv = 0;
+      const int u_end = std::min((gu + 1) * step, depth.cols);
+      for (int v = gv * step; v < v_end; ++v) {
+        const float* row = depth.ptr<float>(v);
+        for (int u = gu * step; u < u_end; ++u) {
+          if (row[u] > 0.0f && row[u] < best) {
+            best = row[u];
+            bu = u;
+            bv = v;
+          }
+        }
+      }
+      if (!std::isfinite(best)) continue;
+      const size_t i = g.Index(gu, gv);
+      g.range[i] = best;
+      raw.u[i] = static_cast<float>(bu);
+      raw.v[i] = static_cast<float>(bv);
+    }
+  }
 }
 
 // Counts of measured pixels over rectangles in O(1): a summed-area table.
@@ -30,7 +102,7 @@ class Integral {
       : w_(g.width + 1), sum_(static_cast<size_t>(w_) * static_cast<size_t>(g.height + 1), 0) {
     for (int v = 0; v < g.height; ++v) {
       for (int u = 0; u < g.width; ++u) {
-        const int measured = std::isfinite(g.range[g.Index(u, v)]) ? 1 : 0;
+        const int measured = g.range[g.Index(u, v)] > 0.0 ? 1 : 0;
         At(u + 1, v + 1) = measured + At(u, v + 1) + At(u + 1, v) - At(u, v);
       }
     }
@@ -67,7 +139,6 @@ std::optional<Eigen::Vector2d> DepthGrid::Project(const Eigen::Vector3d& world) 
 DepthGrid MakeDepthGrid(const cv::Mat& depth, const Intrinsics& intrinsics,
                         const CameraToWorld& camera_to_world, const GridOptions& options) {
   const int step = options.step;
-  const double floor_margin = options.floor_margin, max_height = options.max_height;
   if (depth.type() != CV_32FC1) throw std::invalid_argument("MakeDepthGrid: depth is not CV_32FC1");
   if (depth.cols != intrinsics.width || depth.rows != intrinsics.height || !intrinsics.IsValid())
     throw std::invalid_argument("MakeDepthGrid: the depth image does not match the intrinsics");
@@ -85,70 +156,63 @@ DepthGrid MakeDepthGrid(const cv::Mat& depth, const Intrinsics& intrinsics,
   grid.range.assign(n, kNan);
   grid.usable.assign(n, 0);
   grid.filled.assign(n, 0);
-  for (int gv = 0; gv < grid.height; ++gv) {
-    for (int gu = 0; gu < grid.width; ++gu) {
-      // The nearest point of the block: a person in front of the background keeps its outline.
-      float best = std::numeric_limits<float>::infinity();
-      int bu = 0, bv = 0;
-      for (int v = gv * step; v < std::min((gv + 1) * step, depth.rows); ++v) {
-        const float* row = depth.ptr<float>(v);
-        for (int u = gu * step; u < std::min((gu + 1) * step, depth.cols); ++u) {
-          if (row[u] > 0.0f && row[u] < best) {
-            best = row[u];
-            bu = u;
-            bv = v;
-          }
-        }
-      }
-      if (std::isfinite(best))
-        SetPoint(grid, grid.Index(gu, gv), bu, bv, best, floor_margin, max_height);
+  RawGrid raw{std::vector<float>(n), std::vector<float>(n)};
+  NearestOfBlocks(depth, grid, raw);
+  if (options.min_neighbours > 0) RemoveFlyingPixels(grid, options.min_neighbours);
+  if (options.fill_radius > 0) {
+    for (const size_t i : FillHoles(grid, options.fill_radius, 0.1)) {
+      raw.u[i] = static_cast<float>(static_cast<int>(i % static_cast<size_t>(grid.width)) * step);
+      raw.v[i] = static_cast<float>(static_cast<int>(i / static_cast<size_t>(grid.width)) * step);
     }
   }
-  if (options.min_neighbours > 0) RemoveFlyingPixels(grid, options.min_neighbours);
-  if (options.fill_radius > 0) FillHoles(grid, options.fill_radius, 0.1, floor_margin, max_height);
+  ComputePoints(grid, raw, options.floor_margin, options.max_height);
   return grid;
 }
 
 void RemoveFlyingPixels(DepthGrid& g, int min_neighbours) {
-  std::vector<size_t> drop;
+  // A copy with a border of NaN: every pixel has 8 neighbours to compare, none needs a test.
+  const size_t w = static_cast<size_t>(g.width) + 2;
+  std::vector<double> padded(w * (static_cast<size_t>(g.height) + 2), kNan);
+  for (int v = 0; v < g.height; ++v)
+    std::copy_n(&g.range[g.Index(0, v)], g.width, &padded[(static_cast<size_t>(v) + 1) * w + 1]);
   for (int v = 0; v < g.height; ++v) {
+    const double* mid = &padded[(static_cast<size_t>(v) + 1) * w + 1];
+    const double* up = mid - w;
+    const double* down = mid + w;
+    double* out = &g.range[g.Index(0, v)];
     for (int u = 0; u < g.width; ++u) {
-      const double r = g.range[g.Index(u, v)];
-      if (!std::isfinite(r)) continue;
+      const double r = mid[u];
+      if (!(r > 0.0)) continue;
       const double tolerance = 0.03 + 0.01 * r * r;
-      int close = 0;
-      for (int dv = -1; dv <= 1; ++dv) {
-        for (int du = -1; du <= 1; ++du) {
-          if ((du == 0 && dv == 0) || !g.Inside(u + du, v + dv)) continue;
-          close += std::abs(g.range[g.Index(u + du, v + dv)] - r) <= tolerance;
-        }
-      }
-      if (close < min_neighbours) drop.push_back(g.Index(u, v));
+      auto near = [&](double x) { return std::abs(x - r) <= tolerance ? 1 : 0; };
+      const int close = near(up[u - 1]) + near(up[u]) + near(up[u + 1]) + near(mid[u - 1]) +
+                        near(mid[u + 1]) + near(down[u - 1]) + near(down[u]) + near(down[u + 1]);
+      if (close < min_neighbours) out[u] = kNan;
     }
-  }
-  for (const size_t i : drop) {
-    g.x[i] = g.y[i] = g.z[i] = g.range[i] = kNan;
-    g.usable[i] = 0;
   }
 }
 
-void FillHoles(DepthGrid& g, int radius, double spread, double floor_margin, double max_height) {
+std::vector<size_t> FillHoles(DepthGrid& g, int radius, double spread) {
   const Integral measured(g);
   std::vector<size_t> todo;
   std::vector<double> fill;
   std::vector<double> around;
   for (int v = 0; v < g.height; ++v) {
+    const int v0 = std::max(0, v - radius), v1 = std::min(g.height - 1, v + radius);
     for (int u = 0; u < g.width; ++u) {
-      if (std::isfinite(g.range[g.Index(u, v)])) continue;
+      if (g.range[g.Index(u, v)] > 0.0) continue;
       const int u0 = std::max(0, u - radius), u1 = std::min(g.width - 1, u + radius);
-      const int v0 = std::max(0, v - radius), v1 = std::min(g.height - 1, v + radius);
+      // Most holes are wide (beyond the range, windows): nothing measured nearby.
+      if (measured.Count(u0, v0, u1, v1) == 0) continue;
       if (measured.Count(u0, v0, u - 1, v1) == 0 || measured.Count(u + 1, v0, u1, v1) == 0 ||
           measured.Count(u0, v0, u1, v - 1) == 0 || measured.Count(u0, v + 1, u1, v1) == 0)
         continue;
       around.clear();
-      for (int b = v0; b <= v1; ++b)
+      for (int b = v0; b <= v1; ++b) {
+        const double* row = &g.range[g.Index(0, b)];
         for (int a = u0; a <= u1; ++a)
-          if (const double r = g.range[g.Index(a, b)]; std::isfinite(r)) around.push_back(r);
+          if (row[a] > 0.0) around.push_back(row[a]);
+      }
       const auto mid = around.begin() + static_cast<std::ptrdiff_t>(around.size() / 2);
       std::nth_element(around.begin(), mid, around.end());
       const double median = *mid;
@@ -160,12 +224,10 @@ void FillHoles(DepthGrid& g, int radius, double spread, double floor_margin, dou
     }
   }
   for (size_t k = 0; k < todo.size(); ++k) {
-    const size_t i = todo[k];
-    const double u = static_cast<double>(i % static_cast<size_t>(g.width)) * g.step;
-    const double v = static_cast<double>(i / static_cast<size_t>(g.width)) * g.step;
-    SetPoint(g, i, u, v, fill[k], floor_margin, max_height);
-    g.filled[i] = 1;
+    g.range[todo[k]] = fill[k];
+    g.filled[todo[k]] = 1;
   }
+  return todo;
 }
 
 }  // namespace tessera::detection

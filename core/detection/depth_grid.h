@@ -57,14 +57,16 @@ DepthGrid MakeDepthGrid(const cv::Mat& depth, const Intrinsics& intrinsics,
 // background's: such points float in the air above and beside heads, and would beat the real
 // head top as the highest point of its column. A point is dropped when fewer than
 // `min_neighbours` of its 8 neighbours lie within the depth sensor's noise of it
-// (0.03 m + 0.01 m per square metre of depth, about four Kinect v1 depth steps).
+// (0.03 m + 0.01 m per square metre of depth, about four Kinect v1 depth steps). Works on
+// `range`, before the points are computed.
 void RemoveFlyingPixels(DepthGrid& grid, int min_neighbours);
 
 // Structured light loses much of black hair and dark cloth (docs/detection.md): a grid pixel
 // without depth gets the median depth of the measured pixels within `radius` when there are
 // measured pixels on all four sides of it (left, right, above, below) within that radius, so holes
 // are closed while outlines do not grow, and at least half of them lie within `spread` of the
-// median (one surface, not a gap between two objects).
-void FillHoles(DepthGrid& grid, int radius, double spread, double floor_margin, double max_height);
+// median (one surface, not a gap between two objects). Works on `range`, before the points are
+// computed; returns the filled pixels.
+std::vector<size_t> FillHoles(DepthGrid& grid, int radius, double spread);
 
 }  // namespace tessera::detection

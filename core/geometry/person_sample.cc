@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
+#include <stdexcept>
 #include <vector>
 
 #include "core/geometry/person_crop.h"
@@ -21,7 +22,7 @@ cv::Rect ToRect(const PixelBox& box) { return {box.x0, box.y0, box.Width(), box.
 
 // Which pixels could be the person's, and the test each must pass.
 bool UsesMask(const cv::Mat& mask, const PersonRegion& region) {
-  return region.mask_value && !mask.empty();
+  return !region.silhouette.empty() || (region.mask_value && !mask.empty());
 }
 
 std::vector<Candidate> Candidates(const cv::Mat& depth, const cv::Mat& mask,
@@ -36,16 +37,21 @@ std::vector<Candidate> Candidates(const cv::Mat& depth, const cv::Mat& mask,
   const cv::Rect area = region.box ? ToRect(*region.box) & ImageRect(depth) : ImageRect(depth);
   const Eigen::Matrix3d r = camera_to_world.topLeftCorner<3, 3>();
   const Eigen::Vector3d t = camera_to_world.topRightCorner<3, 1>();
-  const uint16_t value = by_mask ? static_cast<uint16_t>(*region.mask_value) : 0;
+  const bool by_silhouette = !region.silhouette.empty();
+  if (by_silhouette && (region.silhouette.size() != depth.size() || region.silhouette.type() != CV_8UC1))
+    throw std::invalid_argument("CutOutPerson: the silhouette is not a CV_8UC1 image of the frame");
+  const uint16_t value = by_mask && !by_silhouette ? static_cast<uint16_t>(*region.mask_value) : 0;
   const double r2 = params.region_radius_m * params.region_radius_m;
   const double top = region.head_top_world ? region.head_top_world->z() + params.head_margin_m
                                            : std::numeric_limits<double>::infinity();
   for (int v = area.y; v < area.y + area.height; ++v) {
     const float* z_row = depth.ptr<float>(v);
-    const uint16_t* m_row = by_mask ? mask.ptr<uint16_t>(v) : nullptr;
+    const uint16_t* m_row = by_mask && !by_silhouette ? mask.ptr<uint16_t>(v) : nullptr;
+    const uint8_t* s_row = by_silhouette ? region.silhouette.ptr<uint8_t>(v) : nullptr;
     for (int u = area.x; u < area.x + area.width; ++u) {
       const float z = z_row[u];
       if (!(z > 0.0f) || (m_row != nullptr && m_row[u] != value)) continue;
+      if (s_row != nullptr && s_row[u] == 0) continue;
       const double zd = z;
       const Eigen::Vector3d camera((u - intrinsics.cx) * zd / intrinsics.fx,
                                    (v - intrinsics.cy) * zd / intrinsics.fy, zd);

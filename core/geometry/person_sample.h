@@ -15,6 +15,8 @@ namespace tessera {
 
 // What is known of where the person is in the frame.
 struct PersonRegion {
+  // A detector's silhouette M (CV_8UC1 frame-sized, non-zero = the person), or empty.
+  cv::Mat silhouette;
   std::optional<int> mask_value;  // the person's value in the frame's instance mask
   std::optional<PixelBox> box;    // depth-image pixels
   std::optional<Eigen::Vector3d> centroid_world;
@@ -41,8 +43,9 @@ struct PersonCutOut {
   PixelBox box;  // the detection's box, else the kept pixels' bounding box
 };
 
-// Cuts the person out of a frame: by the instance mask when the region has a mask value and the
-// frame a mask, else by the region test around the detection (which needs a box and a centroid;
+// Cuts the person out of a frame: by the region's silhouette when it has one, else by the
+// instance mask when the region has a mask value and the frame a mask, else by the region test
+// around the detection (which needs a box and a centroid;
 // without them the cut-out is empty). Floor and background are removed in both cases.
 // depth CV_32FC1 metres (NaN missing), rgb CV_8UC3 R G B or empty, mask CV_16UC1 or empty.
 PersonCutOut CutOutPerson(const cv::Mat& depth, const cv::Mat& rgb, const cv::Mat& mask,
