@@ -66,3 +66,19 @@ add_test(NAME random_label_lies_in_the_binomial_band_on_the_demo_set
                  $<TARGET_FILE:tessera> ${CMAKE_BINARY_DIR}/test_data/random_label_band)
 set_tests_properties(random_label_lies_in_the_binomial_band_on_the_demo_set PROPERTIES
                      LABELS "app;slow" TIMEOUT 1200)
+
+# The detector: train-detector, detect and evaluate-detector on a small generated home set.
+set(TESSERA_DETECT_PROJECT_DIR ${CMAKE_BINARY_DIR}/test_data/detect_project)
+add_test(NAME detect_project_fixture
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/make_detect_project.sh $<TARGET_FILE:tessera>
+                 ${CMAKE_SOURCE_DIR} ${TESSERA_DETECT_PROJECT_DIR})
+set_tests_properties(detect_project_fixture PROPERTIES FIXTURES_SETUP detect_project)
+add_executable(tessera_detect_test cli_detect_test.cc cli_runner.cc)
+target_link_libraries(tessera_detect_test PRIVATE tessera_test_support nlohmann_json::nlohmann_json
+                      SQLite::SQLite3 GTest::gtest GTest::gtest_main)
+target_compile_definitions(tessera_detect_test PRIVATE
+  TESSERA_DETECT_PROJECT_DIR="${TESSERA_DETECT_PROJECT_DIR}")
+tessera_target_warnings(tessera_detect_test)
+add_dependencies(tessera_detect_test tessera)
+gtest_discover_tests(tessera_detect_test DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS app FIXTURES_REQUIRED detect_project)

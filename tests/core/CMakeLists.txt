@@ -45,5 +45,15 @@ tessera_add_test(core_classifier_test
   LABELS core)
 tessera_add_test(core_evaluation_test
   SOURCES evaluation/protocol_test.cc evaluation/hog_baseline_test.cc
+    evaluation/detection_metrics_test.cc
+  LIBS tessera_core
+  LABELS core)
+tessera_add_test(core_detection_test
+  SOURCES detection/detector_parts_test.cc detection/person_detector_test.cc
+    detection/detection_scene.cc
+  LIBS tessera_core tessera_io
+  LABELS core)
+tessera_add_test(core_tracking_test
+  SOURCES tracking/tracking_test.cc
   LIBS tessera_core
   LABELS core)

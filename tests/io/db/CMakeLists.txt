@@ -10,5 +10,6 @@ tessera_add_test(tessera_db_tests
           vote_csv_test.cc
           labels_test.cc
           experiments_test.cc
+          detector_runs_test.cc
   LIBS tessera_io SQLite::SQLite3
   LABELS io)
