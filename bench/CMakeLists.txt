@@ -51,3 +51,11 @@ add_executable(tessera_boost_bench boost_bench.cc)
 target_link_libraries(tessera_boost_bench PRIVATE tessera_jobs benchmark::benchmark)
 target_include_directories(tessera_boost_bench PRIVATE ${CMAKE_SOURCE_DIR})
 tessera_target_warnings(tessera_boost_bench)
+
+# The person detector against PCL's on the same frames, and `tessera detect` against decoding
+# alone (issue 13's speed targets). Run: build/release/bench/tessera_detect_bench
+add_executable(tessera_detect_bench detect_bench.cc)
+target_link_libraries(tessera_detect_bench PRIVATE tessera_jobs benchmark::benchmark)
+target_include_directories(tessera_detect_bench PRIVATE ${CMAKE_SOURCE_DIR})
+target_compile_definitions(tessera_detect_bench PRIVATE TESSERA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+tessera_target_warnings(tessera_detect_bench)

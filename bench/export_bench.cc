@@ -4,16 +4,13 @@
 // Run: build/release/bench/tessera_export_bench
 #include <benchmark/benchmark.h>
 
-#include <algorithm>
 #include <atomic>
 #include <filesystem>
-#include <fstream>
 #include <thread>
 
 #include "app/jobs/export_job.h"
-#include "app/jobs/import_job.h"
-#include "app/jobs/synth_job.h"
 #include "app/jobs/votes_job.h"
+#include "bench/bench_project.h"
 #include "io/dataset/dataset_file.h"
 
 namespace fs = std::filesystem;
@@ -25,25 +22,10 @@ const fs::path kRoot = fs::temp_directory_path() / "tessera-export-bench";
 
 // The bench set, generated, imported and voted on once per machine (kept between runs).
 fs::path BenchProject() {
-  const fs::path project = kRoot / "project.db";
-  if (fs::exists(kRoot / "complete")) return project;
-  fs::remove_all(kRoot);
-  fs::create_directories(kRoot);
-  NullProgress progress;
-  SynthOptions synth;
-  synth.config = fs::path(TESSERA_SOURCE_DIR) / "sample_data/bench.json";
-  synth.out = kRoot / "synth";
-  RunSynth(synth, progress);
-  ProjectDatabase::Create(project);
-  ImportOptions import;
-  import.project = project;
-  for (const auto& entry : fs::directory_iterator(kRoot / "synth/recordings"))
-    import.paths.push_back(entry.path());
-  std::sort(import.paths.begin(), import.paths.end());
-  RunImport(import, progress);
-  ImportVotes({project, kRoot / "synth/votes.csv", false}, progress);
-  std::ofstream(kRoot / "complete").put('\n');
-  return project;
+  return bench::GeneratedProject(kRoot, "bench.json", std::nullopt, [](const fs::path& project) {
+    NullProgress progress;
+    ImportVotes({project, kRoot / "synth/votes.csv", false}, progress);
+  });
 }
 
 ExportOptions Options(int threads) {

@@ -5,7 +5,10 @@
 # votes into a project, prints the project summary, the labels with their agreement figures and
 # the conflict queue, exports the person crops as an HDF5 dataset, summarises it, renders frames
 # to look at, and runs the paper's evaluation (all five attributes and the random-label control,
-# ours with Y'CbCr features and the HOG baseline, 2 rounds) with its report.
+# ours with Y'CbCr features and the HOG baseline, 2 rounds) with its report. Then the person
+# detector: Kinect v1 home scenes generated for it (sample_data/detect.json), a detector trained
+# on them, its evaluation beside PCL's people detector (the second paper's Table 2), and
+# detection with tracks stored in that project.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -14,7 +17,9 @@ tessera=build/release/app/cli/tessera
 out=${TESSERA_DEMO_DIR:-build/demo}
 # Only what an earlier demo wrote is removed, never a folder the user named by mistake.
 rm -rf "$out/synth" "$out/synth.partial" "$out/demo.db" "$out/demo.db-wal" "$out/demo.db-shm" \
-  "$out"/frame_*.png "$out/demo.h5" "$out/demo.json" "$out/report"
+  "$out"/frame_*.png "$out/demo.h5" "$out/demo.json" "$out/report" \
+  "$out/detect_synth" "$out/detect_synth.partial" "$out/detect.db" "$out/detect.db-wal" \
+  "$out/detect.db-shm" "$out/detector.json"
 mkdir -p "$out"
 
 "$tessera" --version
@@ -41,5 +46,14 @@ done
 "$tessera" train --dataset "$out/demo.h5" --attribute long_sleeves --cache "$out/cache" \
   --out "$out/demo.json" -q
 "$tessera" classify --model "$out/demo.json" "$out/demo.h5" --repeat 3 | tail -2
+
+# The person detector (docs/detection.md).
+"$tessera" synth --config sample_data/detect.json --out "$out/detect_synth"
+"$tessera" init "$out/detect.db"
+"$tessera" import --project "$out/detect.db" -q "$out"/detect_synth/recordings/*
+"$tessera" train-detector --project "$out/detect.db" --out "$out/detector.json"
+"$tessera" evaluate-detector --project "$out/detect.db"
+"$tessera" detect --project "$out/detect.db" --model "$out/detector.json" | tail -1
 echo "demo: generated data in $out/synth, project $out/demo.db, dataset $out/demo.h5," \
-  "frames $out/frame_*.png, model $out/demo.json, report $out/report/report.html"
+  "frames $out/frame_*.png, model $out/demo.json, report $out/report/report.html;" \
+  "detector $out/detector.json, its project $out/detect.db"

@@ -1,4 +1,5 @@
 // evaluate-detector: the second paper's Table 2 for each configuration and PCL's peer.
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <sstream>
@@ -87,9 +88,11 @@ std::string Cell(const Count& c) {
   return text;
 }
 
+int g_column = 15;  // wide enough for the longest configuration name
+
 void Row(const std::string& label, const std::vector<std::string>& cells) {
   std::printf("  %-24s", label.c_str());
-  for (const std::string& c : cells) std::printf(" %-15s", c.c_str());
+  for (const std::string& c : cells) std::printf(" %-*s", g_column, c.c_str());
   std::printf("\n");
 }
 
@@ -118,7 +121,10 @@ void PrintResult(const EvaluateDetectorResult& r) {
       static_cast<long long>(r.on_mannequins), r.test_recordings.size(),
       static_cast<long long>(r.test_frames));
   std::vector<std::string> names;
-  for (const EvaluatedDetector& d : r.detectors) names.push_back(d.name);
+  for (const EvaluatedDetector& d : r.detectors) {
+    names.push_back(d.name);
+    g_column = std::max(g_column, static_cast<int>(d.name.size()) + 1);
+  }
   std::printf("\nTable 2: recall per person (standing and walking at 1-5 m, head seen)\n");
   Row("", names);
   Rows(r, &evaluation::DetectionTally::recall_by_person, [](const std::string& k) { return k; });
@@ -171,10 +177,22 @@ void PrintResult(const EvaluateDetectorResult& r) {
     times.push_back(text);
   }
   Row("detections on mannequins", on_mannequins);
+  Row("detections on dolls", on_dolls);
+  std::vector<std::string> dolls;
+  for (const EvaluatedDetector& d : r.detectors) {
+    if (d.doll_scores.empty()) {
+      dolls.push_back("-");
+      continue;
+    }
+    char text[48];
+    std::snprintf(text, sizeof text, "%zu, best %+.2f", d.doll_scores.size(),
+                  *std::max_element(d.doll_scores.begin(), d.doll_scores.end()));
+    dolls.push_back(text);
+  }
+  Row("candidates on dolls", dolls);
   for (const EvaluatedDetector& d : r.detectors)
     if (d.name.rfind("pcl", 0) == 0)
       std::printf("  (%s: HOG confidence at least %.1f)\n", d.name.c_str(), d.pcl_threshold);
-  Row("detections on dolls", on_dolls);
   std::printf("\n");
   Row("time per frame", times);
   std::printf("evaluated in %.1f s\n", r.seconds);

@@ -200,9 +200,10 @@ std::vector<FoundDetection> FrameDetector::Detect(const detection::DetectorFrame
     FoundDetection f{d.head_top(), d.centroid(), d.box(), d.score, {}, {}};
     for (const detection::DetectedHand& h : d.hands.hands) f.hands.push_back(ToHand(h));
     if (silhouettes) {
+      const PixelBox& b = d.box();
       f.silhouette = detection::EncodeRunLength(
-          detection::FullResolutionMask(candidates.grid, d.silhouette, frame.depth, o.silhouette,
-                                        o.candidates.floor_margin, o.candidates.max_height));
+          detection::FullResolutionMask(candidates.grid, d.silhouette, frame.depth, o.silhouette),
+          cv::Rect(b.x0, b.y0, b.Width(), b.Height()));
     }
     out.push_back(std::move(f));
   }

@@ -31,6 +31,8 @@ struct Configuration {
 struct FrameOutcome {
   std::vector<std::vector<evaluation::FoundPerson>> found;
   std::vector<double> seconds;
+  // Per configuration: the SVM score of every candidate, to see how a doll scores (Sec. 3.3).
+  std::vector<std::vector<std::pair<Eigen::Vector3d, double>>> scores;
   std::vector<PclPersonDetection> pcl;
   double pcl_seconds = 0.0;
 };
@@ -135,6 +137,12 @@ FrameOutcome TestFrame(const FrameSelection& f, const std::vector<Configuration>
     }
     out.found.push_back(std::move(found));
     out.seconds.push_back(shared + Since(t));
+    std::vector<std::pair<Eigen::Vector3d, double>> scores;
+    for (const detection::Candidate& k : candidates.candidates) {
+      const std::vector<float> x = detection::FeatureVector(k.profiles, c.model.options.features);
+      scores.emplace_back(k.head.head_top, c.model.svm.Score(x.data()));
+    }
+    out.scores.push_back(std::move(scores));
   }
   if (pcl) {
     const auto t = Clock::now();
@@ -142,6 +150,14 @@ FrameOutcome TestFrame(const FrameSelection& f, const std::vector<Configuration>
     out.pcl_seconds = Since(t);
   }
   return out;
+}
+
+bool OnDoll(const Eigen::Vector3d& head, const std::vector<SceneObject>& objects, double radius) {
+  for (const SceneObject& o : objects)
+    if (o.kind == "doll" &&
+        (Eigen::Vector3d(o.position.x(), o.position.y(), o.height) - head).norm() < radius)
+      return true;
+  return false;
 }
 
 using TruthByFrame = std::map<int64_t, std::map<long, std::vector<evaluation::TruthPerson>>>;
@@ -234,8 +250,8 @@ EvaluateDetectorResult RunEvaluateDetector(const EvaluateDetectorOptions& option
   if (options.pcl) {
     const double tuned =
         TunePcl(train_frames, TruthOfFrames(db, train_frames), options, progress, stop);
-    result.detectors.push_back({"pcl", {}, 0.0, {}, PclPeopleOptions{}.min_confidence});
-    result.detectors.push_back({"pcl/tuned", {}, 0.0, {}, tuned});
+    result.detectors.push_back({"pcl", {}, 0.0, {}, PclPeopleOptions{}.min_confidence, {}});
+    result.detectors.push_back({"pcl/tuned", {}, 0.0, {}, tuned, {}});
   }
 
   const std::vector<FrameSelection> frames = SelectFrames(db, test_side, options.frame_step);
@@ -249,6 +265,9 @@ EvaluateDetectorResult RunEvaluateDetector(const EvaluateDetectorOptions& option
     for (; k < outcome.found.size(); ++k) {
       result.detectors[k].tally.Add(truth[i], outcome.found[k], options.criteria);
       result.detectors[k].seconds_per_frame += outcome.seconds[k];
+      for (const auto& [head, score] : outcome.scores[k])
+        if (OnDoll(head, truth[i].objects, options.criteria.head_radius))
+          result.detectors[k].doll_scores.push_back(score);
     }
     for (; k < result.detectors.size(); ++k) {
       EvaluatedDetector& d = result.detectors[k];

@@ -43,6 +43,8 @@ struct EvaluatedDetector {
   // The own detector's SVM (C, gamma and the cross-validation grid of its training).
   detection::SvmTrainingResult svm;
   double pcl_threshold = 0.0;  // the PCL variants' minimum HOG confidence
+  // The SVM scores of the head candidates found on dolls (the paper's scale argument, Sec. 3.3).
+  std::vector<double> doll_scores;
 };
 
 struct EvaluateDetectorResult {

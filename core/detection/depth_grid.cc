@@ -101,9 +101,13 @@ class Integral {
   explicit Integral(const DepthGrid& g)
       : w_(g.width + 1), sum_(static_cast<size_t>(w_) * static_cast<size_t>(g.height + 1), 0) {
     for (int v = 0; v < g.height; ++v) {
+      const double* range = &g.range[g.Index(0, v)];
+      const int* above = &sum_[static_cast<size_t>(v) * static_cast<size_t>(w_)];
+      int* row = &sum_[static_cast<size_t>(v + 1) * static_cast<size_t>(w_)];
+      int running = 0;  // measured pixels of this row up to u
       for (int u = 0; u < g.width; ++u) {
-        const int measured = g.range[g.Index(u, v)] > 0.0 ? 1 : 0;
-        At(u + 1, v + 1) = measured + At(u, v + 1) + At(u + 1, v) - At(u, v);
+        running += range[u] > 0.0 ? 1 : 0;
+        row[u + 1] = above[u + 1] + running;
       }
     }
   }
@@ -155,7 +159,6 @@ DepthGrid MakeDepthGrid(const cv::Mat& depth, const Intrinsics& intrinsics,
   grid.z.assign(n, kNan);
   grid.range.assign(n, kNan);
   grid.usable.assign(n, 0);
-  grid.filled.assign(n, 0);
   RawGrid raw{std::vector<float>(n), std::vector<float>(n)};
   NearestOfBlocks(depth, grid, raw);
   if (options.min_neighbours > 0) RemoveFlyingPixels(grid, options.min_neighbours);
@@ -223,10 +226,7 @@ std::vector<size_t> FillHoles(DepthGrid& g, int radius, double spread) {
       fill.push_back(median);
     }
   }
-  for (size_t k = 0; k < todo.size(); ++k) {
-    g.range[todo[k]] = fill[k];
-    g.filled[todo[k]] = 1;
-  }
+  for (size_t k = 0; k < todo.size(); ++k) g.range[todo[k]] = fill[k];
   return todo;
 }
 

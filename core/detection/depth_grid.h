@@ -26,7 +26,6 @@ struct DepthGrid {
   // 1 where the point is finite and between the floor margin and the maximum height (the points
   // the slices, the head model and the silhouette see).
   std::vector<uint8_t> usable;
-  std::vector<uint8_t> filled;  // 1 where the depth was filled in by FillHoles
 
   size_t Index(int gu, int gv) const {
     return static_cast<size_t>(gv) * static_cast<size_t>(width) + static_cast<size_t>(gu);

@@ -92,8 +92,8 @@ void ReadOptions(const Json& j, DetectorOptions& o) {
     const std::string path = std::string("options.") + group;
     if (!g.contains(name)) Fail(path, std::string("missing field ") + name);
     if constexpr (std::is_same_v<std::decay_t<decltype(value)>, int>) {
-      value = static_cast<int>(Integer(g, path, name, static_cast<int64_t>(lo),
-                                       static_cast<int64_t>(hi)));
+      value = static_cast<int>(
+          Integer(g, path, name, static_cast<int64_t>(lo), static_cast<int64_t>(hi)));
     } else {
       value = Number(g, path, name);
       if (value < lo || value > hi)
@@ -128,7 +128,8 @@ std::vector<float> ReadFloats(const Json& a, const std::string& path, size_t exp
     Fail(path, "expected " + std::to_string(expected) + " numbers");
   std::vector<float> out;
   for (size_t i = 0; i < a.size(); ++i) {
-    if (!a[i].is_number() || !std::isfinite(a[i].get<double>())) Fail(Item(path, i), "not a finite number");
+    if (!a[i].is_number() || !std::isfinite(a[i].get<double>()))
+      Fail(Item(path, i), "not a finite number");
     out.push_back(a[i].get<float>());
   }
   return out;
@@ -141,9 +142,13 @@ Json SvmJson(const RbfSvm& svm) {
     vectors.push_back(FloatArray({svm.support.begin() + static_cast<std::ptrdiff_t>(k * d),
                                   svm.support.begin() + static_cast<std::ptrdiff_t>((k + 1) * d)}));
   }
-  return {{"dimension", svm.dimension}, {"gamma", svm.gamma},     {"rho", svm.rho},
-          {"mean", FloatArray(svm.mean)}, {"scale", FloatArray(svm.scale)},
-          {"support_vectors", vectors},   {"alpha", svm.alpha}};
+  return {{"dimension", svm.dimension},
+          {"gamma", svm.gamma},
+          {"rho", svm.rho},
+          {"mean", FloatArray(svm.mean)},
+          {"scale", FloatArray(svm.scale)},
+          {"support_vectors", vectors},
+          {"alpha", svm.alpha}};
 }
 
 RbfSvm ReadSvm(const Json& j, int expected_dimension) {
@@ -161,7 +166,8 @@ RbfSvm ReadSvm(const Json& j, int expected_dimension) {
   svm.scale = ReadFloats(j.at("scale"), "svm.scale", d);
   const Json& vectors = j.at("support_vectors");
   const Json& alpha = j.at("alpha");
-  if (!vectors.is_array() || vectors.empty()) Fail("svm.support_vectors", "expected a non-empty array");
+  if (!vectors.is_array() || vectors.empty())
+    Fail("svm.support_vectors", "expected a non-empty array");
   if (!alpha.is_array() || alpha.size() != vectors.size())
     Fail("svm.alpha", "expected one number per support vector");
   for (size_t k = 0; k < vectors.size(); ++k) {

@@ -26,7 +26,7 @@ std::string DetectorModelToJson(const DetectorModel& model);
 // Validates everything: std::invalid_argument naming the JSON path of what is wrong.
 DetectorModel DetectorModelFromJson(std::string_view text);
 
-const char* FeatureKindName(FeatureKind kind);  // "frontal", "width", "both"
+const char* FeatureKindName(FeatureKind kind);          // "frontal", "width", "both"
 FeatureKind ParseFeatureKind(const std::string& name);  // std::invalid_argument
 const char* CoefficientFormName(CoefficientForm form);  // "complex", "magnitude"
 

@@ -103,12 +103,12 @@ struct HandOptions {
   // Around the first maximum, before the second is sought: a forearm's length, so that the
   // second maximum is not the first hand's own wrist.
   double suppression_radius = 0.35;
-  double arm_length = 0.65;  // on the first hand's side of the body's axis, suppressed this far
-  double min_confidence = 0.55;      // M_hand at a reported hand
-  double min_height = 0.3;  // lower points are feet and shins, never hands
-  double hand_search = 0.25;  // the maximum's neighbourhood searched for its extremity
-  double hand_radius = 0.1;          // the hand's points around the maximum (LocalMedian)
-  double hairline_depth = 0.07;      // the face's skin starts this far below the head top
+  double arm_length = 0.65;      // on the first hand's side of the body's axis, suppressed this far
+  double min_confidence = 0.55;  // M_hand at a reported hand
+  double min_height = 0.3;       // lower points are feet and shins, never hands
+  double hand_search = 0.25;     // the maximum's neighbourhood searched for its extremity
+  double hand_radius = 0.1;      // the hand's points around the maximum (LocalMedian)
+  double hairline_depth = 0.07;  // the face's skin starts this far below the head top
   // A person is frontal (hands are searched) when the silhouette's width at the shoulders is at
   // least this many times the head width (the Width feature's premise, Sec. 3.2).
   double frontal_width_ratio = 1.5;

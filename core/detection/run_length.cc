@@ -27,15 +27,23 @@ uint64_t GetVarint(const std::vector<uint8_t>& in, size_t& pos) {
 }  // namespace
 
 std::vector<uint8_t> EncodeRunLength(const cv::Mat& mask) {
+  return EncodeRunLength(mask, cv::Rect(0, 0, mask.cols, mask.rows));
+}
+
+std::vector<uint8_t> EncodeRunLength(const cv::Mat& mask, const cv::Rect& box) {
   if (mask.type() != CV_8UC1) throw std::invalid_argument("EncodeRunLength: mask is not CV_8UC1");
+  const cv::Rect r = box & cv::Rect(0, 0, mask.cols, mask.rows);
   std::vector<uint8_t> out;
   PutVarint(out, static_cast<uint64_t>(mask.cols));
   PutVarint(out, static_cast<uint64_t>(mask.rows));
   bool set = false;
-  uint64_t run = 0;
-  for (int v = 0; v < mask.rows; ++v) {
+  // The pixels before the box's first row and left of its first column are all 0.
+  uint64_t run = static_cast<uint64_t>(r.y) * static_cast<uint64_t>(mask.cols);
+  const auto outside = static_cast<uint64_t>(mask.cols - r.width);  // per row, right + left
+  run += static_cast<uint64_t>(r.x);
+  for (int v = r.y; v < r.y + r.height; ++v) {
     const uint8_t* row = mask.ptr<uint8_t>(v);
-    for (int u = 0; u < mask.cols; ++u) {
+    for (int u = r.x; u < r.x + r.width; ++u) {
       if ((row[u] != 0) != set) {
         PutVarint(out, run);
         set = !set;
@@ -43,6 +51,14 @@ std::vector<uint8_t> EncodeRunLength(const cv::Mat& mask) {
       }
       ++run;
     }
+    if (v + 1 == r.y + r.height || outside == 0) continue;
+    // Zeros to the next row's first box pixel: a run of set pixels ends here.
+    if (set) {
+      PutVarint(out, run);
+      set = false;
+      run = 0;
+    }
+    run += outside;
   }
   if (set) PutVarint(out, run);
   return out;

@@ -35,11 +35,6 @@ void Summarise(const DepthGrid& grid, Silhouette& s) {
 
 }  // namespace
 
-Silhouette GrowSilhouette(const DepthGrid& grid, int top_u, int top_v,
-                          const SilhouetteOptions& options) {
-  return GrowSilhouettes(grid, {{top_u, top_v}}, options).front();
-}
-
 std::vector<Silhouette> GrowSilhouettes(const DepthGrid& grid,
                                         const std::vector<std::pair<int, int>>& seeds,
                                         const SilhouetteOptions& options,
@@ -97,29 +92,21 @@ std::vector<Silhouette> GrowSilhouettes(const DepthGrid& grid,
 }
 
 cv::Mat FullResolutionMask(const DepthGrid& grid, const Silhouette& silhouette,
-                           const cv::Mat& depth, const SilhouetteOptions& options,
-                           double floor_margin, double max_height) {
+                           const cv::Mat& depth, const SilhouetteOptions& options) {
   cv::Mat mask(depth.size(), CV_8UC1, cv::Scalar(0));
-  const Intrinsics& k = grid.intrinsics;
-  const Eigen::Matrix3d r = grid.camera_to_world.topLeftCorner<3, 3>();
-  const Eigen::Vector3d t = grid.camera_to_world.topRightCorner<3, 1>();
   const int step = grid.step;
   for (const uint32_t i : silhouette.pixels) {
     const int gu = static_cast<int>(i % static_cast<uint32_t>(grid.width));
     const int gv = static_cast<int>(i / static_cast<uint32_t>(grid.width));
-    const Eigen::Vector3d centre = grid.Point(i);
-    const double limit = NeighbourLimit(options, grid.range[i]);
+    // The block's pixels are a step apart on the image: along the ray their points differ from
+    // the grid point's by their depth, across it by a few millimetres.
+    const auto centre = static_cast<float>(grid.range[i]);
+    const auto limit = static_cast<float>(NeighbourLimit(options, grid.range[i]));
     for (int v = gv * step; v < std::min((gv + 1) * step, depth.rows); ++v) {
       const float* row = depth.ptr<float>(v);
       uint8_t* out = mask.ptr<uint8_t>(v);
-      for (int u = gu * step; u < std::min((gu + 1) * step, depth.cols); ++u) {
-        const double d = row[u];
-        if (!(d > 0.0) || !std::isfinite(d)) continue;
-        const Eigen::Vector3d p =
-            d * (r * Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0)) + t;
-        if (p.z() <= floor_margin || p.z() >= max_height) continue;
-        if ((p - centre).norm() < limit) out[u] = 255;
-      }
+      for (int u = gu * step; u < std::min((gu + 1) * step, depth.cols); ++u)
+        out[u] = std::abs(row[u] - centre) < limit ? 255 : 0;  // NaN: false
     }
   }
   return mask;

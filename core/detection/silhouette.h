@@ -14,9 +14,9 @@ namespace tessera::detection {
 
 // The silhouette M of Sec. 4: grid pixels grown from the head top over the 4-neighbourhood,
 // each within c1 of the region pixel it was reached from (Eq. 6) and within c2 of the head top
-// (Eq. 7), and within depth_behind / depth_in_front of it along x. It grows over every usable pixel rather than
-// the candidate's slice only, so a person whose body the histogram cut into two slices stays
-// whole; the distance tests keep the background out, and the floor is not usable.
+// (Eq. 7), and inside the box SilhouetteOptions draws around the head top (an arm's reach in
+// front, a back's depth behind, an arm's span to either side; docs/detection.md). The floor is
+// not usable, so it never joins.
 struct Silhouette {
   std::vector<uint32_t> pixels;  // grid indices, in the order they were reached
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // Eq. 9: mean of the points
@@ -25,10 +25,7 @@ struct Silhouette {
   bool Empty() const { return pixels.empty(); }
 };
 
-Silhouette GrowSilhouette(const DepthGrid& grid, int top_u, int top_v,
-                          const SilhouetteOptions& options);
-
-// The silhouettes of several persons of one frame grown together, breadth first from all head
+// The silhouettes of the persons of one frame grown together, breadth first from all head
 // tops at once: a pixel two persons could both reach (hands touching, one person behind
 // another) goes to the one that reaches it in fewer steps, instead of both silhouettes taking
 // both persons. Seeds are (u, v) grid pixels; the result is in their order.
@@ -42,10 +39,10 @@ std::vector<Silhouette> GrowSilhouettes(const DepthGrid& grid,
                                         const std::vector<uint8_t>* slice_labels = nullptr);
 
 // The silhouette on the full-resolution depth image: a pixel is the person's when the grid
-// pixel it falls into is, its depth is usable and its point lies within c1 of that grid pixel's
-// point. CV_8UC1 of the depth's size, 255 = person. depth: CV_32FC1 metres, as the grid's.
+// pixel it falls into is and its depth lies within c1 of that grid pixel's (the same surface:
+// the block's pixels are on almost the same ray). CV_8UC1 of the depth's size, 255 = person.
+// depth: CV_32FC1 metres, as the grid's.
 cv::Mat FullResolutionMask(const DepthGrid& grid, const Silhouette& silhouette,
-                           const cv::Mat& depth, const SilhouetteOptions& options,
-                           double floor_margin, double max_height);
+                           const cv::Mat& depth, const SilhouetteOptions& options);
 
 }  // namespace tessera::detection

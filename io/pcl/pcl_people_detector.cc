@@ -5,7 +5,6 @@
 #include <pcl/console/print.h>
 #include <pcl/people/ground_based_people_detection_app.h>
 #include <pcl/point_types.h>
-
 #include <unistd.h>
 
 #include <cmath>
@@ -76,8 +75,8 @@ namespace {
 
 pcl::PointCloud<Point>::Ptr CameraCloud(const cv::Mat& depth, const cv::Mat& rgb,
                                         const Intrinsics& k) {
-  pcl::PointCloud<Point>::Ptr cloud(new pcl::PointCloud<Point>(
-      static_cast<uint32_t>(depth.cols), static_cast<uint32_t>(depth.rows)));
+  pcl::PointCloud<Point>::Ptr cloud(new pcl::PointCloud<Point>(static_cast<uint32_t>(depth.cols),
+                                                               static_cast<uint32_t>(depth.rows)));
   cloud->is_dense = false;
   const float nan = std::numeric_limits<float>::quiet_NaN();
   for (int v = 0; v < depth.rows; ++v) {

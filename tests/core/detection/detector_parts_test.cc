@@ -41,6 +41,14 @@ TEST(RunLength, RoundTripsRandomMasks) {
     ASSERT_EQ(back.size(), mask.size());
     EXPECT_EQ(cv::countNonZero(back != mask), 0);
   }
+  // Encoding only a box around the set pixels gives the same bytes as the whole image.
+  cv::Mat sparse = cv::Mat::zeros(40, 50, CV_8UC1);
+  sparse(cv::Rect(12, 7, 9, 20)).setTo(255);
+  sparse.at<uint8_t>(8, 13) = 0;
+  EXPECT_EQ(EncodeRunLength(sparse, cv::Rect(10, 5, 20, 25)), EncodeRunLength(sparse));
+  EXPECT_EQ(cv::countNonZero(DecodeRunLength(EncodeRunLength(sparse, cv::Rect(10, 5, 20, 25))) !=
+                             sparse),
+            0);
   const cv::Mat empty = cv::Mat::zeros(480, 640, CV_8UC1);
   EXPECT_EQ(EncodeRunLength(empty).size(), 4u);  // just the size
 }
