@@ -165,8 +165,15 @@ void PrintResult(const EvaluateDetectorResult& r) {
   std::printf(
       "\nhands of frontal persons held >= 0.25 m from the body's axis (the paper: recall "
       "0.73, precision 0.79)\n");
-  Row("recall", all(&evaluation::DetectionTally::hand_recall));
-  Row("precision", all(&evaluation::DetectionTally::hand_precision));
+  // PCL's detector finds no hands: its cells stay empty.
+  auto hands = [&](auto field) {
+    std::vector<std::string> cells = all(field);
+    for (size_t k = 0; k < r.detectors.size(); ++k)
+      if (r.detectors[k].name.rfind("pcl", 0) == 0) cells[k] = "-";
+    return cells;
+  };
+  Row("recall", hands(&evaluation::DetectionTally::hand_recall));
+  Row("precision", hands(&evaluation::DetectionTally::hand_precision));
   std::printf("\nnot counted as false positives\n");
   std::vector<std::string> on_mannequins, on_dolls, times;
   for (const EvaluatedDetector& d : r.detectors) {

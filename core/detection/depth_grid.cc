@@ -199,7 +199,7 @@ std::vector<size_t> FillHoles(DepthGrid& g, int radius, double spread) {
   const Integral measured(g);
   std::vector<size_t> todo;
   std::vector<double> fill;
-  std::vector<double> around;
+  std::vector<double> around(static_cast<size_t>((2 * radius + 1) * (2 * radius + 1)));
   for (int v = 0; v < g.height; ++v) {
     const int v0 = std::max(0, v - radius), v1 = std::min(g.height - 1, v + radius);
     for (int u = 0; u < g.width; ++u) {
@@ -210,18 +210,24 @@ std::vector<size_t> FillHoles(DepthGrid& g, int radius, double spread) {
       if (measured.Count(u0, v0, u - 1, v1) == 0 || measured.Count(u + 1, v0, u1, v1) == 0 ||
           measured.Count(u0, v0, u1, v - 1) == 0 || measured.Count(u0, v + 1, u1, v1) == 0)
         continue;
-      around.clear();
+      // The window's measured depths in order (insertion sort: at most (2 r + 1)^2 of them).
+      size_t n = 0;
       for (int b = v0; b <= v1; ++b) {
         const double* row = &g.range[g.Index(0, b)];
-        for (int a = u0; a <= u1; ++a)
-          if (row[a] > 0.0) around.push_back(row[a]);
+        for (int a = u0; a <= u1; ++a) {
+          if (!(row[a] > 0.0)) continue;
+          size_t k = n++;
+          for (; k > 0 && around[k - 1] > row[a]; --k) around[k] = around[k - 1];
+          around[k] = row[a];
+        }
       }
-      const auto mid = around.begin() + static_cast<std::ptrdiff_t>(around.size() / 2);
-      std::nth_element(around.begin(), mid, around.end());
-      const double median = *mid;
-      const auto close = std::count_if(around.begin(), around.end(),
-                                       [&](double r) { return std::abs(r - median) <= spread; });
-      if (2 * static_cast<size_t>(close) < around.size()) continue;
+      const double median = around[n / 2];
+      // Those within `spread` of the median: a contiguous run of the sorted depths.
+      const auto lo = std::lower_bound(
+          around.begin(), around.begin() + static_cast<std::ptrdiff_t>(n), median - spread);
+      const auto hi = std::upper_bound(
+          around.begin(), around.begin() + static_cast<std::ptrdiff_t>(n), median + spread);
+      if (2 * static_cast<size_t>(hi - lo) < n) continue;
       todo.push_back(g.Index(u, v));
       fill.push_back(median);
     }
