@@ -1,5 +1,6 @@
 // ProjectDatabase: what `tessera detect` stores, and the scene objects detection is judged by.
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <unordered_map>
 
