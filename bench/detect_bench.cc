@@ -49,19 +49,15 @@ fs::path ModelFile() {
 const std::vector<detection::DetectorFrame>& BenchFrames() {
   static const std::vector<detection::DetectorFrame> frames = [] {
     const auto db = ProjectDatabase::Open(BenchProject(), ProjectDatabase::Access::kRead);
+    const std::vector<RecordingRow> recordings = DetectorRecordings(db, {}, true);
+    const std::vector<FrameSelection> all = SelectFrames(db, recordings, 1);
+    const std::vector<evaluation::FrameTruth> truth = TruthOfFrames(db, all);
     std::vector<detection::DetectorFrame> out;
-    for (const RecordingRow& r : DetectorRecordings(db, {}, true)) {
-      const auto truth = RecordingTruth(db, r.id);
-      FrameFilter filter;
-      filter.recording_id = r.id;
-      for (const FrameRow& f : db.Frames(filter)) {
-        int seen = 0;
-        const auto it = truth.find(f.entry.index);
-        if (it != truth.end())
-          for (const auto& p : it->second) seen += p.visible_fraction >= 0.3;
-        if (seen >= 3 && seen <= 5 && f.entry.index % 3 == 0)
-          out.push_back(DecodeForDetector(r, f));
-      }
+    for (size_t i = 0; i < all.size(); ++i) {
+      int seen = 0;
+      for (const auto& p : truth[i].persons) seen += p.visible_fraction >= 0.3;
+      if (seen >= 3 && seen <= 5 && all[i].frame.entry.index % 3 == 0)
+        out.push_back(DecodeForDetector(*all[i].recording, all[i].frame));
     }
     return out;
   }();

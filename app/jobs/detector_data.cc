@@ -1,6 +1,7 @@
 #include "app/jobs/detector_data.h"
 
 #include <algorithm>
+#include <map>
 
 #include "app/jobs/ordered_work.h"
 #include "core/util/error.h"
@@ -38,12 +39,16 @@ evaluation::TruthPerson TruthOf(const DetectionRow& d) {
   return p;
 }
 
-bool OnMannequin(const Eigen::Vector3d& head, const std::vector<SceneObject>& objects,
-                 double radius) {
-  return std::any_of(objects.begin(), objects.end(), [&](const SceneObject& o) {
-    return o.kind == "mannequin" &&
-           (Eigen::Vector3d(o.position.x(), o.position.y(), o.height) - head).norm() < radius;
-  });
+// The ground-truth persons of each frame of a recording, by frame index.
+std::map<long, std::vector<evaluation::TruthPerson>> RecordingTruth(const ProjectDatabase& db,
+                                                                    int64_t recording_id) {
+  std::map<long, std::vector<evaluation::TruthPerson>> truth;
+  for (const auto& [frame, d] :
+       db.RecordingDetections(recording_id, DetectionSource::kGroundTruth)) {
+    if (!d.observation.head_top_world || d.observation.camera_frame) continue;
+    truth[frame].push_back(TruthOf(d));
+  }
+  return truth;
 }
 
 }  // namespace
@@ -83,15 +88,20 @@ detection::DetectorFrame DecodeForDetector(const RecordingRow& recording, const 
   return {decoded.depth, decoded.rgb, decoded.intrinsics, *recording.camera_to_world};
 }
 
-std::map<long, std::vector<evaluation::TruthPerson>> RecordingTruth(const ProjectDatabase& db,
-                                                                    int64_t recording_id) {
-  std::map<long, std::vector<evaluation::TruthPerson>> truth;
-  for (const auto& [frame, d] :
-       db.RecordingDetections(recording_id, DetectionSource::kGroundTruth)) {
-    if (!d.observation.head_top_world || d.observation.camera_frame) continue;
-    truth[frame].push_back(TruthOf(d));
+std::vector<evaluation::FrameTruth> TruthOfFrames(const ProjectDatabase& db,
+                                                  const std::vector<FrameSelection>& frames) {
+  std::map<int64_t, std::map<long, std::vector<evaluation::TruthPerson>>> truth;
+  std::map<int64_t, std::vector<SceneObject>> objects;
+  std::vector<evaluation::FrameTruth> out;
+  for (const FrameSelection& f : frames) {
+    const int64_t id = f.recording->id;
+    if (truth.count(id) == 0) {
+      truth[id] = RecordingTruth(db, id);
+      objects[id] = db.SceneObjects(id);
+    }
+    out.push_back({f.recording->name, truth[id][f.frame.entry.index], objects[id]});
   }
-  return truth;
+  return out;
 }
 
 std::vector<FrameSelection> SelectFrames(const ProjectDatabase& db,
@@ -107,18 +117,11 @@ std::vector<FrameSelection> SelectFrames(const ProjectDatabase& db,
   return out;
 }
 
-LabelledCandidates CollectCandidates(const ProjectDatabase& db,
-                                     const std::vector<FrameSelection>& frames,
+LabelledCandidates CollectCandidates(const std::vector<FrameSelection>& frames,
+                                     const std::vector<evaluation::FrameTruth>& truth,
                                      const detection::DetectorOptions& options, double head_radius,
                                      int threads, ProgressSink& progress,
                                      const std::stop_token& stop) {
-  std::map<int64_t, std::map<long, std::vector<evaluation::TruthPerson>>> truth;
-  std::map<int64_t, std::vector<SceneObject>> objects;
-  for (const FrameSelection& f : frames) {
-    if (truth.count(f.recording->id) > 0) continue;
-    truth[f.recording->id] = RecordingTruth(db, f.recording->id);
-    objects[f.recording->id] = db.SceneObjects(f.recording->id);
-  }
   OrderedWork<std::vector<detection::Candidate>> work(
       frames.size(), WorkerThreads(threads, frames.size()),
       [&](size_t i) {
@@ -130,12 +133,13 @@ LabelledCandidates CollectCandidates(const ProjectDatabase& db,
   LabelledCandidates out;
   for (size_t i = 0; i < frames.size(); ++i) {
     const FrameSelection& f = frames[i];
-    const auto& persons = truth[f.recording->id][f.frame.entry.index];
+    const std::vector<evaluation::TruthPerson>& persons = truth[i].persons;
     for (detection::Candidate& c : work.Take(i)) {
       const bool person = std::any_of(persons.begin(), persons.end(), [&](const auto& p) {
         return (p.head_top - c.head.head_top).norm() < head_radius;
       });
-      if (!person && OnMannequin(c.head.head_top, objects[f.recording->id], head_radius)) {
+      if (!person &&
+          evaluation::OnObjectTop(c.head.head_top, truth[i].objects, "mannequin", head_radius)) {
         ++out.on_mannequins;
         continue;
       }

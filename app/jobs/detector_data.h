@@ -5,7 +5,6 @@
 // candidates it is trained on.
 
 #include <cstdint>
-#include <map>
 #include <stop_token>
 #include <vector>
 
@@ -26,10 +25,6 @@ std::vector<RecordingRow> DetectorRecordings(const ProjectDatabase& db,
 
 // The frame as the detector takes it (the mask is not decoded: the detector does not use it).
 detection::DetectorFrame DecodeForDetector(const RecordingRow& recording, const FrameRow& frame);
-
-// The ground-truth persons of each frame of a recording, by frame index.
-std::map<long, std::vector<evaluation::TruthPerson>> RecordingTruth(const ProjectDatabase& db,
-                                                                    int64_t recording_id);
 
 // Candidates of many frames with their labels for training: a candidate is a person (1) when
 // its head top lies within `head_radius` of a ground-truth head top, else not (0); candidates
@@ -53,8 +48,14 @@ struct FrameSelection {
 std::vector<FrameSelection> SelectFrames(const ProjectDatabase& db,
                                          const std::vector<RecordingRow>& recordings, int step);
 
-LabelledCandidates CollectCandidates(const ProjectDatabase& db,
-                                     const std::vector<FrameSelection>& frames,
+// The ground truth (persons with a head top, and the scene's objects) of each frame, read once
+// per recording.
+std::vector<evaluation::FrameTruth> TruthOfFrames(const ProjectDatabase& db,
+                                                  const std::vector<FrameSelection>& frames);
+
+// `truth` holds the frames' ground truth, in their order (TruthOfFrames).
+LabelledCandidates CollectCandidates(const std::vector<FrameSelection>& frames,
+                                     const std::vector<evaluation::FrameTruth>& truth,
                                      const detection::DetectorOptions& options, double head_radius,
                                      int threads, ProgressSink& progress,
                                      const std::stop_token& stop);

@@ -79,16 +79,18 @@ std::string ConfigurationName(detection::FeatureKind kind, detection::Coefficien
   return name;
 }
 
-// Splits the recordings, by their persons (the ground truth's codes).
-std::vector<bool> Split(const ProjectDatabase& db, const std::vector<RecordingRow>& recordings,
+// Splits the recordings by their persons (the ground truth's codes in their frames).
+std::vector<bool> Split(const std::vector<RecordingRow>& recordings,
+                        const std::vector<FrameSelection>& frames,
+                        const std::vector<evaluation::FrameTruth>& truth,
                         const EvaluateDetectorOptions& o) {
+  std::map<int64_t, std::set<std::string>> codes;
+  for (size_t i = 0; i < frames.size(); ++i)
+    for (const evaluation::TruthPerson& p : truth[i].persons)
+      codes[frames[i].recording->id].insert(p.person);
   std::vector<std::vector<std::string>> persons;
-  for (const RecordingRow& r : recordings) {
-    std::set<std::string> codes;
-    for (const auto& [frame, list] : RecordingTruth(db, r.id))
-      for (const evaluation::TruthPerson& p : list) codes.insert(p.person);
-    persons.emplace_back(codes.begin(), codes.end());
-  }
+  for (const RecordingRow& r : recordings)
+    persons.emplace_back(codes[r.id].begin(), codes[r.id].end());
   return evaluation::SplitRecordingsByPerson(persons, o.test_share, o.seed);
 }
 
@@ -152,33 +154,6 @@ FrameOutcome TestFrame(const FrameSelection& f, const std::vector<Configuration>
   return out;
 }
 
-bool OnDoll(const Eigen::Vector3d& head, const std::vector<SceneObject>& objects, double radius) {
-  for (const SceneObject& o : objects)
-    if (o.kind == "doll" &&
-        (Eigen::Vector3d(o.position.x(), o.position.y(), o.height) - head).norm() < radius)
-      return true;
-  return false;
-}
-
-using TruthByFrame = std::map<int64_t, std::map<long, std::vector<evaluation::TruthPerson>>>;
-
-// The ground truth and scene objects of the recordings' frames.
-std::vector<evaluation::FrameTruth> TruthOfFrames(const ProjectDatabase& db,
-                                                  const std::vector<FrameSelection>& frames) {
-  TruthByFrame truth;
-  std::map<int64_t, std::vector<SceneObject>> objects;
-  std::vector<evaluation::FrameTruth> out;
-  for (const FrameSelection& f : frames) {
-    const int64_t id = f.recording->id;
-    if (truth.count(id) == 0) {
-      truth[id] = RecordingTruth(db, id);
-      objects[id] = db.SceneObjects(id);
-    }
-    out.push_back({f.recording->name, truth[id][f.frame.entry.index], objects[id]});
-  }
-  return out;
-}
-
 // PCL on the training frames, for its threshold.
 double TunePcl(const std::vector<FrameSelection>& frames,
                const std::vector<evaluation::FrameTruth>& truth, const EvaluateDetectorOptions& o,
@@ -222,21 +197,30 @@ EvaluateDetectorResult RunEvaluateDetector(const EvaluateDetectorOptions& option
   const auto start = Clock::now();
   const auto db = ProjectDatabase::Open(options.project, ProjectDatabase::Access::kRead);
   const std::vector<RecordingRow> recordings = DetectorRecordings(db, {}, /*need_truth=*/true);
-  const std::vector<bool> test = Split(db, recordings, options);
-  std::vector<RecordingRow> train_side, test_side;
+  // Every frame's ground truth, read once; the split and both sides use it.
+  const std::vector<FrameSelection> all = SelectFrames(db, recordings, options.frame_step);
+  const std::vector<evaluation::FrameTruth> all_truth = TruthOfFrames(db, all);
+  const std::vector<bool> test = Split(recordings, all, all_truth, options);
   EvaluateDetectorResult result;
+  std::set<int64_t> test_ids;
   for (size_t i = 0; i < recordings.size(); ++i) {
-    (test[i] ? test_side : train_side).push_back(recordings[i]);
     (test[i] ? result.test_recordings : result.train_recordings).push_back(recordings[i].id);
+    if (test[i]) test_ids.insert(recordings[i].id);
   }
-  if (train_side.empty() || test_side.empty())
+  std::vector<FrameSelection> train_frames, frames;
+  std::vector<evaluation::FrameTruth> train_truth, truth;
+  for (size_t i = 0; i < all.size(); ++i) {
+    const bool tested = test_ids.count(all[i].recording->id) > 0;
+    (tested ? frames : train_frames).push_back(all[i]);
+    (tested ? truth : train_truth).push_back(all_truth[i]);
+  }
+  if (result.train_recordings.empty() || result.test_recordings.empty())
     throw InputError(options.project,
                      "needs at least two recordings with ground truth for a "
                      "split by recording (has " +
                          std::to_string(recordings.size()) + ")");
-  const std::vector<FrameSelection> train_frames = SelectFrames(db, train_side, options.frame_step);
   const LabelledCandidates data =
-      CollectCandidates(db, train_frames, options.detector, options.criteria.head_radius,
+      CollectCandidates(train_frames, train_truth, options.detector, options.criteria.head_radius,
                         options.threads, progress, stop);
   result.train_frames = data.frames;
   result.candidates = static_cast<int64_t>(data.labels.size());
@@ -248,14 +232,11 @@ EvaluateDetectorResult RunEvaluateDetector(const EvaluateDetectorOptions& option
                      "nothing else: both are needed");
   const std::vector<Configuration> configs = Train(data, options, result, progress, stop);
   if (options.pcl) {
-    const double tuned =
-        TunePcl(train_frames, TruthOfFrames(db, train_frames), options, progress, stop);
+    const double tuned = TunePcl(train_frames, train_truth, options, progress, stop);
     result.detectors.push_back({"pcl", {}, 0.0, {}, PclPeopleOptions{}.min_confidence, {}});
     result.detectors.push_back({"pcl/tuned", {}, 0.0, {}, tuned, {}});
   }
 
-  const std::vector<FrameSelection> frames = SelectFrames(db, test_side, options.frame_step);
-  const std::vector<evaluation::FrameTruth> truth = TruthOfFrames(db, frames);
   OrderedWork<FrameOutcome> work(
       frames.size(), WorkerThreads(options.threads, frames.size()),
       [&](size_t i) { return TestFrame(frames[i], configs, options.pcl); }, stop);
@@ -266,7 +247,7 @@ EvaluateDetectorResult RunEvaluateDetector(const EvaluateDetectorOptions& option
       result.detectors[k].tally.Add(truth[i], outcome.found[k], options.criteria);
       result.detectors[k].seconds_per_frame += outcome.seconds[k];
       for (const auto& [head, score] : outcome.scores[k])
-        if (OnDoll(head, truth[i].objects, options.criteria.head_radius))
+        if (evaluation::OnObjectTop(head, truth[i].objects, "doll", options.criteria.head_radius))
           result.detectors[k].doll_scores.push_back(score);
     }
     for (; k < result.detectors.size(); ++k) {

@@ -63,9 +63,10 @@ TrainDetectorResult RunTrainDetector(const TrainDetectorOptions& options, Progre
   TrainDetectorResult result;
   for (const RecordingRow& r : recordings) result.recordings.push_back(r.id);
   const auto start = std::chrono::steady_clock::now();
+  const std::vector<FrameSelection> frames = SelectFrames(db, recordings, options.frame_step);
   const LabelledCandidates data =
-      CollectCandidates(db, SelectFrames(db, recordings, options.frame_step), options.detector,
-                        options.head_radius, options.threads, progress, stop);
+      CollectCandidates(frames, TruthOfFrames(db, frames), options.detector, options.head_radius,
+                        options.threads, progress, stop);
   result.candidate_seconds = SecondsSince(start);
   result.frames = data.frames;
   result.candidates = static_cast<int64_t>(data.labels.size());

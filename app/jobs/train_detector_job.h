@@ -38,7 +38,7 @@ struct TrainDetectorResult {
 TrainDetectorResult RunTrainDetector(const TrainDetectorOptions& options, ProgressSink& progress,
                                      const std::stop_token& stop = {});
 
-// What a model's "training" object records of its training (also evaluate-detector's).
+// What a model's "training" object records of its training.
 std::string DetectorTrainingJson(const TrainDetectorResult& result);
 
 }  // namespace tessera

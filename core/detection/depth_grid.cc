@@ -197,7 +197,7 @@ void RemoveFlyingPixels(DepthGrid& g, int min_neighbours) {
 
 std::vector<size_t> FillHoles(DepthGrid& g, int radius, double spread) {
   const Integral measured(g);
-  std::vector<size_t> todo;
+  std::vector<size_t> holes;
   std::vector<double> fill;
   std::vector<double> around(static_cast<size_t>((2 * radius + 1) * (2 * radius + 1)));
   for (int v = 0; v < g.height; ++v) {
@@ -228,12 +228,12 @@ std::vector<size_t> FillHoles(DepthGrid& g, int radius, double spread) {
       const auto hi = std::upper_bound(
           around.begin(), around.begin() + static_cast<std::ptrdiff_t>(n), median + spread);
       if (2 * static_cast<size_t>(hi - lo) < n) continue;
-      todo.push_back(g.Index(u, v));
+      holes.push_back(g.Index(u, v));
       fill.push_back(median);
     }
   }
-  for (size_t k = 0; k < todo.size(); ++k) g.range[todo[k]] = fill[k];
-  return todo;
+  for (size_t k = 0; k < holes.size(); ++k) g.range[holes[k]] = fill[k];
+  return holes;
 }
 
 }  // namespace tessera::detection

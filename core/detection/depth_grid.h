@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <opencv2/core/mat.hpp>
 #include <optional>
@@ -37,6 +38,16 @@ struct DepthGrid {
   // Grid pixels per metre at camera depth `depth`, horizontally and vertically.
   double PixelsPerMetreU(double depth) const { return intrinsics.fx / (step * depth); }
   double PixelsPerMetreV(double depth) const { return intrinsics.fy / (step * depth); }
+};
+
+// The horizontal axis across the line of sight from the sensor to a world point (the person
+// crop's y axis, DESIGN.md): Lateral(x, y) is a point's coordinate along it. Widths of a person
+// are measured along it, so they do not shrink with the person's bearing.
+struct AcrossSight {
+  explicit AcrossSight(const Eigen::Vector3d& p)
+      : c(std::cos(std::atan2(p.y(), p.x()))), s(std::sin(std::atan2(p.y(), p.x()))) {}
+  double Lateral(double x, double y) const { return -s * x + c * y; }
+  double c, s;
 };
 
 // depth: CV_32FC1 camera z in metres (NaN, zero or negative = missing) of `intrinsics`' size.

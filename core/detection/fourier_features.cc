@@ -9,17 +9,6 @@ namespace {
 
 using Pairs = std::vector<std::pair<double, double>>;
 
-// Horizontal coordinate across the line of sight to the head: the person crop's y axis.
-struct Lateral {
-  double c, s;
-  explicit Lateral(const Eigen::Vector3d& head) {
-    const double bearing = std::atan2(head.y(), head.x());
-    c = std::cos(bearing);
-    s = std::sin(bearing);
-  }
-  double operator()(double x, double y) const { return -s * x + c * y; }
-};
-
 }  // namespace
 
 std::vector<double> ResampleProfile(Pairs pairs, double height, int samples) {
@@ -55,7 +44,7 @@ CandidateProfiles ComputeProfiles(const DepthGrid& grid, const DepthSlices& slic
       static_cast<int>(std::ceil(options.width_window * grid.PixelsPerMetreU(c.depth)));
   const int w0 = std::max(0, static_cast<int>(centre) - window);
   const int w1 = std::min(grid.width - 1, static_cast<int>(centre) + window);
-  const Lateral lateral(c.head_top);
+  const AcrossSight across(c.head_top);
   const double top_z = c.head_top.z();
   Pairs frontal, width;
   for (int v = c.top_v; v <= last_v; ++v) {
@@ -80,8 +69,8 @@ CandidateProfiles ComputeProfiles(const DepthGrid& grid, const DepthSlices& slic
     }
     if (m > 0) {
       const size_t l = row + static_cast<size_t>(first), r = row + static_cast<size_t>(last);
-      width.emplace_back(row_z / m - top_z,
-                         std::abs(lateral(grid.x[l], grid.y[l]) - lateral(grid.x[r], grid.y[r])));
+      width.emplace_back(row_z / m - top_z, std::abs(across.Lateral(grid.x[l], grid.y[l]) -
+                                                     across.Lateral(grid.x[r], grid.y[r])));
     }
   }
   CandidateProfiles out;

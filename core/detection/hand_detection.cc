@@ -8,20 +8,10 @@
 namespace tessera::detection {
 namespace {
 
-struct Frame2d {  // horizontal axis across the line of sight to the person
-  double c, s;
-  explicit Frame2d(const Eigen::Vector3d& p) {
-    const double bearing = std::atan2(p.y(), p.x());
-    c = std::cos(bearing);
-    s = std::sin(bearing);
-  }
-  double Lateral(double x, double y) const { return -s * x + c * y; }
-};
-
 // Shoulder width across the line of sight: the extent of the silhouette's points in a band
 // around shoulder height.
 double ShoulderWidth(const DepthGrid& g, const Silhouette& sil, const Eigen::Vector3d& top,
-                     const Frame2d& f, double depth_below) {
+                     const AcrossSight& f, double depth_below) {
   const double z0 = top.z() - depth_below - 0.05, z1 = top.z() - depth_below + 0.05;
   double lo = 1e9, hi = -1e9;
   for (const uint32_t i : sil.pixels) {
@@ -102,8 +92,10 @@ std::vector<double> SkinWeights(const std::vector<int>& face_classes, const Hand
 // single outline pixel would otherwise make it the maximum of D.
 std::vector<double> Smoothed(const DepthGrid& g, const Silhouette& sil,
                              const std::vector<double>& raw) {
+  // Grid-sized and all -1 between calls: only the silhouette's entries are set, and reset below,
+  // so a person costs its own pixels, not the frame's.
   thread_local std::vector<int32_t> position;
-  position.assign(g.usable.size(), -1);
+  position.resize(g.usable.size(), -1);
   for (size_t k = 0; k < sil.pixels.size(); ++k) position[sil.pixels[k]] = static_cast<int32_t>(k);
   std::vector<double> out(raw.size(), -1.0);
   for (size_t k = 0; k < sil.pixels.size(); ++k) {
@@ -123,6 +115,7 @@ std::vector<double> Smoothed(const DepthGrid& g, const Silhouette& sil,
     }
     out[k] = sum / n;
   }
+  for (const uint32_t i : sil.pixels) position[i] = -1;
   return out;
 }
 
@@ -194,7 +187,7 @@ HandResult DetectHands(const DepthGrid& g, const HeadCandidate& head, const Silh
                        const cv::Mat& rgb, const HandOptions& o, double head_height) {
   HandResult result;
   if (sil.Empty()) return result;
-  const Frame2d frame(sil.centroid);
+  const AcrossSight frame(sil.centroid);
   const Eigen::Vector2d axis_xy = sil.centroid.head<2>();
   const double shoulders = ShoulderWidth(g, sil, head.head_top, frame, o.shoulder_depth);
   result.width_ratio = head.head_width > 0.0 ? shoulders / head.head_width : 0.0;

@@ -55,13 +55,8 @@ std::vector<Silhouette> GrowSilhouettes(const DepthGrid& grid,
     queue.emplace_back(static_cast<uint32_t>(i), static_cast<int32_t>(r));
   }
   const double c2 = options.head_distance * options.head_distance;
-  // Per region: the unit vector across the line of sight to its head top.
-  std::vector<Eigen::Vector2d> across(seeds.size(), Eigen::Vector2d::Zero());
-  for (size_t r = 0; r < seeds.size(); ++r) {
-    const size_t i = seed_index[r];
-    const Eigen::Vector2d sight(grid.x[i], grid.y[i]);
-    if (sight.norm() > 0.0) across[r] = Eigen::Vector2d(-sight.y(), sight.x()).normalized();
-  }
+  std::vector<AcrossSight> across;
+  for (const size_t i : seed_index) across.emplace_back(grid.Point(i));
   const int du[4] = {-1, 1, 0, 0}, dv[4] = {0, 0, -1, 1};
   for (size_t next = 0; next < queue.size(); ++next) {
     const auto [a, r] = queue[next];
@@ -81,8 +76,10 @@ std::vector<Silhouette> GrowSilhouettes(const DepthGrid& grid,
       const double behind = grid.x[b] - grid.x[seed];
       if (behind > options.depth_behind || -behind > options.depth_in_front) continue;
       if (grid.z[b] > grid.z[seed] + options.above_head) continue;
-      const Eigen::Vector2d offset(grid.x[b] - grid.x[seed], grid.y[b] - grid.y[seed]);
-      if (std::abs(offset.dot(across[static_cast<size_t>(r)])) > options.lateral_extent) continue;
+      const AcrossSight& side = across[static_cast<size_t>(r)];
+      if (std::abs(side.Lateral(grid.x[b] - grid.x[seed], grid.y[b] - grid.y[seed])) >
+          options.lateral_extent)
+        continue;
       owner[b] = r;
       queue.emplace_back(static_cast<uint32_t>(b), r);
     }

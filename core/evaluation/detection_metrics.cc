@@ -11,15 +11,6 @@ bool Near(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius) {
   return (a - b).squaredNorm() < radius * radius;
 }
 
-// A mannequin's or doll's head: the top of its footprint's centre.
-bool OnObject(const FoundPerson& f, const std::vector<SceneObject>& objects, const char* kind,
-              double radius) {
-  return std::any_of(objects.begin(), objects.end(), [&](const SceneObject& o) {
-    return o.kind == kind &&
-           Near(f.head_top, Eigen::Vector3d(o.position.x(), o.position.y(), o.height), radius);
-  });
-}
-
 int DistanceBin(double d) { return static_cast<int>(std::floor(std::max(d, 0.0))); }
 
 bool Frontal(const TruthPerson& p, const DetectionCriteria& c) {
@@ -40,6 +31,14 @@ const char* CategoryName(PersonCategory category) {
       return "occluded";
   }
   return "unknown";
+}
+
+bool OnObjectTop(const Eigen::Vector3d& head, const std::vector<SceneObject>& objects,
+                 const std::string& kind, double radius) {
+  return std::any_of(objects.begin(), objects.end(), [&](const SceneObject& o) {
+    return o.kind == kind &&
+           Near(head, Eigen::Vector3d(o.position.x(), o.position.y(), o.height), radius);
+  });
 }
 
 PersonCategory CategoryOf(const TruthPerson& p, const DetectionCriteria& c) {
@@ -107,11 +106,11 @@ void DetectionTally::Add(const FrameTruth& truth, const std::vector<FoundPerson>
   }
   for (size_t j = 0; j < found.size(); ++j) {
     const FoundPerson& f = found[j];
-    if (match[j] < 0 && OnObject(f, truth.objects, "mannequin", c.head_radius)) {
+    if (match[j] < 0 && OnObjectTop(f.head_top, truth.objects, "mannequin", c.head_radius)) {
       ++mannequin_detections;
       continue;
     }
-    if (match[j] < 0 && OnObject(f, truth.objects, "doll", c.head_radius)) {
+    if (match[j] < 0 && OnObjectTop(f.head_top, truth.objects, "doll", c.head_radius)) {
       ++doll_detections;
       continue;
     }

@@ -56,6 +56,10 @@ struct FrameTruth {
 };
 
 PersonCategory CategoryOf(const TruthPerson& p, const DetectionCriteria& c);
+// A head top within `radius` of the top of an object of `kind` (a mannequin's or doll's head:
+// the top of its footprint's centre).
+bool OnObjectTop(const Eigen::Vector3d& head, const std::vector<SceneObject>& objects,
+                 const std::string& kind, double radius);
 bool BesideTallObject(const TruthPerson& p, const std::vector<SceneObject>& objects,
                       const DetectionCriteria& c);
 
