@@ -8,7 +8,7 @@
 namespace tessera::detection {
 namespace {
 
-constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+constexpr float kNan = std::numeric_limits<float>::quiet_NaN();
 
 // Grid pixels carry their depth and the image pixel it came from until the end; the world points
 // are computed once, for the pixels that are left (MakeDepthGrid).
@@ -24,17 +24,18 @@ void ComputePoints(DepthGrid& g, const RawGrid& raw, double floor_margin, double
   std::vector<double> column(static_cast<size_t>(k.width)), row(static_cast<size_t>(k.height));
   for (size_t u = 0; u < column.size(); ++u) column[u] = (static_cast<double>(u) - k.cx) / k.fx;
   for (size_t v = 0; v < row.size(); ++v) row[v] = (static_cast<double>(v) - k.cy) / k.fy;
+  // Without branches: a missing depth (NaN) gives NaN coordinates and an unusable point, and the
+  // holes are scattered, so a test per pixel would be mispredicted (docs/PERFORMANCE.md).
   for (size_t i = 0; i < g.range.size(); ++i) {
-    const double d = g.range[i];
-    if (!(d > 0.0)) continue;
-    // World = d (r (a, b, 1)) + t.
+    const double d = g.Range(i);
     const double a = column[static_cast<size_t>(raw.u[i])], b = row[static_cast<size_t>(raw.v[i])];
+    // World = d (r (a, b, 1)) + t.
     const double x = d * (r(0, 0) * a + r(0, 1) * b + r(0, 2)) + t.x();
     const double y = d * (r(1, 0) * a + r(1, 1) * b + r(1, 2)) + t.y();
     const double z = d * (r(2, 0) * a + r(2, 1) * b + r(2, 2)) + t.z();
-    g.x[i] = x;
-    g.y[i] = y;
-    g.z[i] = z;
+    g.x[i] = static_cast<float>(x);
+    g.y[i] = static_cast<float>(y);
+    g.z[i] = static_cast<float>(z);
     g.usable[i] = z > floor_margin && z < max_height ? 1 : 0;
   }
 }
@@ -48,7 +49,7 @@ void NearestOfBlocks(const cv::Mat& depth, DepthGrid& g, RawGrid& raw) {
     for (int gv = 0; gv < g.height; ++gv) {
       const float* r0 = depth.ptr<float>(2 * gv);
       const float* r1 = depth.ptr<float>(2 * gv + 1);
-      double* out = &g.range[g.Index(0, gv)];
+      float* out = &g.range[g.Index(0, gv)];
       float* out_u = &raw.u[g.Index(0, gv)];
       float* out_v = &raw.v[g.Index(0, gv)];
       constexpr float kInf = std::numeric_limits<float>::infinity();
@@ -60,10 +61,9 @@ void NearestOfBlocks(const cv::Mat& depth, DepthGrid& g, RawGrid& raw) {
         const float c = depth_or_inf(r1[u]), d = depth_or_inf(r1[u + 1]);
         const float top = std::min(a, b), bottom = std::min(c, d);
         const float best = std::min(top, bottom);
-        if (best == kInf) continue;
         const bool lower = bottom < top;
         const bool right = lower ? d < c : b < a;
-        out[gu] = best;
+        out[gu] = best == kInf ? kNan : best;
         out_u[gu] = static_cast<float>(u + (right ? 1 : 0));
         out_v[gu] = static_cast<float>(2 * gv + (lower ? 1 : 0));
       }
@@ -101,12 +101,12 @@ class Integral {
   explicit Integral(const DepthGrid& g)
       : w_(g.width + 1), sum_(static_cast<size_t>(w_) * static_cast<size_t>(g.height + 1), 0) {
     for (int v = 0; v < g.height; ++v) {
-      const double* range = &g.range[g.Index(0, v)];
+      const float* range = &g.range[g.Index(0, v)];
       const int* above = &sum_[static_cast<size_t>(v) * static_cast<size_t>(w_)];
       int* row = &sum_[static_cast<size_t>(v + 1) * static_cast<size_t>(w_)];
       int running = 0;  // measured pixels of this row up to u
       for (int u = 0; u < g.width; ++u) {
-        running += range[u] > 0.0 ? 1 : 0;
+        running += range[u] > 0.0f ? 1 : 0;
         row[u + 1] = above[u + 1] + running;
       }
     }
@@ -154,9 +154,9 @@ DepthGrid MakeDepthGrid(const cv::Mat& depth, const Intrinsics& intrinsics,
   grid.intrinsics = intrinsics;
   grid.camera_to_world = camera_to_world;
   const size_t n = static_cast<size_t>(grid.width) * static_cast<size_t>(grid.height);
-  grid.x.assign(n, kNan);
-  grid.y.assign(n, kNan);
-  grid.z.assign(n, kNan);
+  grid.x.resize(n);  // ComputePoints writes every point
+  grid.y.resize(n);
+  grid.z.resize(n);
   grid.range.assign(n, kNan);
   grid.usable.assign(n, 0);
   RawGrid raw{std::vector<float>(n), std::vector<float>(n)};
@@ -175,22 +175,22 @@ DepthGrid MakeDepthGrid(const cv::Mat& depth, const Intrinsics& intrinsics,
 void RemoveFlyingPixels(DepthGrid& g, int min_neighbours) {
   // A copy with a border of NaN: every pixel has 8 neighbours to compare, none needs a test.
   const size_t w = static_cast<size_t>(g.width) + 2;
-  std::vector<double> padded(w * (static_cast<size_t>(g.height) + 2), kNan);
+  std::vector<float> padded(w * (static_cast<size_t>(g.height) + 2), kNan);
   for (int v = 0; v < g.height; ++v)
     std::copy_n(&g.range[g.Index(0, v)], g.width, &padded[(static_cast<size_t>(v) + 1) * w + 1]);
   for (int v = 0; v < g.height; ++v) {
-    const double* mid = &padded[(static_cast<size_t>(v) + 1) * w + 1];
-    const double* up = mid - w;
-    const double* down = mid + w;
-    double* out = &g.range[g.Index(0, v)];
+    const float* mid = &padded[(static_cast<size_t>(v) + 1) * w + 1];
+    const float* up = mid - w;
+    const float* down = mid + w;
+    float* out = &g.range[g.Index(0, v)];
     for (int u = 0; u < g.width; ++u) {
-      const double r = mid[u];
-      if (!(r > 0.0)) continue;
-      const double tolerance = 0.03 + 0.01 * r * r;
-      auto near = [&](double x) { return std::abs(x - r) <= tolerance ? 1 : 0; };
+      // Every pixel is written, without a branch: a missing one (NaN) stays missing.
+      const float r = mid[u];
+      const float tolerance = 0.03f + 0.01f * r * r;
+      auto near = [&](float x) { return std::abs(x - r) <= tolerance ? 1 : 0; };
       const int close = near(up[u - 1]) + near(up[u]) + near(up[u + 1]) + near(mid[u - 1]) +
                         near(mid[u + 1]) + near(down[u - 1]) + near(down[u]) + near(down[u + 1]);
-      if (close < min_neighbours) out[u] = kNan;
+      out[u] = close < min_neighbours ? kNan : r;
     }
   }
 }
@@ -198,36 +198,34 @@ void RemoveFlyingPixels(DepthGrid& g, int min_neighbours) {
 std::vector<size_t> FillHoles(DepthGrid& g, int radius, double spread) {
   const Integral measured(g);
   std::vector<size_t> holes;
-  std::vector<double> fill;
-  std::vector<double> around(static_cast<size_t>((2 * radius + 1) * (2 * radius + 1)));
+  std::vector<float> fill;
+  std::vector<float> around(static_cast<size_t>((2 * radius + 1) * (2 * radius + 1)));
   for (int v = 0; v < g.height; ++v) {
     const int v0 = std::max(0, v - radius), v1 = std::min(g.height - 1, v + radius);
     for (int u = 0; u < g.width; ++u) {
-      if (g.range[g.Index(u, v)] > 0.0) continue;
+      if (g.range[g.Index(u, v)] > 0.0f) continue;
       const int u0 = std::max(0, u - radius), u1 = std::min(g.width - 1, u + radius);
       // Most holes are wide (beyond the range, windows): nothing measured nearby.
       if (measured.Count(u0, v0, u1, v1) == 0) continue;
       if (measured.Count(u0, v0, u - 1, v1) == 0 || measured.Count(u + 1, v0, u1, v1) == 0 ||
           measured.Count(u0, v0, u1, v - 1) == 0 || measured.Count(u0, v + 1, u1, v1) == 0)
         continue;
-      // The window's measured depths in order (insertion sort: at most (2 r + 1)^2 of them).
+      // The window's measured depths; only their median needs an order.
       size_t n = 0;
       for (int b = v0; b <= v1; ++b) {
-        const double* row = &g.range[g.Index(0, b)];
-        for (int a = u0; a <= u1; ++a) {
-          if (!(row[a] > 0.0)) continue;
-          size_t k = n++;
-          for (; k > 0 && around[k - 1] > row[a]; --k) around[k] = around[k - 1];
-          around[k] = row[a];
-        }
+        const float* row = &g.range[g.Index(0, b)];
+        for (int a = u0; a <= u1; ++a)
+          if (row[a] > 0.0f) around[n++] = row[a];
       }
-      const double median = around[n / 2];
-      // Those within `spread` of the median: a contiguous run of the sorted depths.
-      const auto lo = std::lower_bound(
-          around.begin(), around.begin() + static_cast<std::ptrdiff_t>(n), median - spread);
-      const auto hi = std::upper_bound(
-          around.begin(), around.begin() + static_cast<std::ptrdiff_t>(n), median + spread);
-      if (2 * static_cast<size_t>(hi - lo) < n) continue;
+      const auto middle = around.begin() + static_cast<std::ptrdiff_t>(n / 2);
+      std::nth_element(around.begin(), middle, around.begin() + static_cast<std::ptrdiff_t>(n));
+      const float median = *middle;
+      const auto lo = static_cast<float>(static_cast<double>(median) - spread);
+      const auto hi = static_cast<float>(static_cast<double>(median) + spread);
+      const size_t near = static_cast<size_t>(
+          std::count_if(around.begin(), around.begin() + static_cast<std::ptrdiff_t>(n),
+                        [&](float d) { return d >= lo && d <= hi; }));
+      if (2 * near < n) continue;
       holes.push_back(g.Index(u, v));
       fill.push_back(median);
     }

@@ -22,8 +22,9 @@ struct DepthGrid {
   int step = 1;
   Intrinsics intrinsics;  // of the full-resolution depth image
   CameraToWorld camera_to_world = CameraToWorld::Identity();
-  std::vector<double> x, y, z;  // world; NaN where the depth is missing
-  std::vector<double> range;    // camera z (depth) of the pixel; NaN where missing
+  // Single precision (a micrometre at 10 m) halves the memory every stage streams through.
+  std::vector<float> x, y, z;  // world; NaN where the depth is missing
+  std::vector<float> range;    // camera z (depth) of the pixel; NaN where missing
   // 1 where the point is finite and between the floor margin and the maximum height (the points
   // the slices, the head model and the silhouette see).
   std::vector<uint8_t> usable;
@@ -32,7 +33,12 @@ struct DepthGrid {
     return static_cast<size_t>(gv) * static_cast<size_t>(width) + static_cast<size_t>(gu);
   }
   bool Inside(int gu, int gv) const { return gu >= 0 && gv >= 0 && gu < width && gv < height; }
-  Eigen::Vector3d Point(size_t i) const { return {x[i], y[i], z[i]}; }
+  // Arithmetic on the points is in double, as everywhere else in the detector.
+  double X(size_t i) const { return static_cast<double>(x[i]); }
+  double Y(size_t i) const { return static_cast<double>(y[i]); }
+  double Z(size_t i) const { return static_cast<double>(z[i]); }
+  double Range(size_t i) const { return static_cast<double>(range[i]); }
+  Eigen::Vector3d Point(size_t i) const { return {X(i), Y(i), Z(i)}; }
   // Grid coordinates (fractional) of a world point; nullopt behind the camera.
   std::optional<Eigen::Vector2d> Project(const Eigen::Vector3d& world) const;
   // Grid pixels per metre at camera depth `depth`, horizontally and vertically.

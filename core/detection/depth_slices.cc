@@ -69,7 +69,7 @@ DepthSlices SliceByDepth(const DepthGrid& grid, const CandidateOptions& options)
   std::vector<int32_t> bin_of(n, -1);
   for (size_t i = 0; i < n; ++i) {
     if (!grid.usable[i]) continue;
-    const double x = grid.x[i];
+    const double x = grid.X(i);
     if (!(x >= 0.0) || x >= options.max_range) continue;
     const auto bin = static_cast<size_t>(x / a);
     if (bin >= bins) continue;
@@ -94,7 +94,7 @@ DepthSlices SliceByDepth(const DepthGrid& grid, const CandidateOptions& options)
     const int32_t b = bin_of[i];
     if (b < 0) continue;
     const auto bb = static_cast<size_t>(b);
-    const bool far_half = grid.x[i] >= (b + 0.5) * a;
+    const bool far_half = grid.X(i) >= (b + 0.5) * a;
     slices.label[i] = far_half ? far_label[bb] : near_label[bb];
   }
   return slices;

@@ -53,8 +53,8 @@ CandidateProfiles ComputeProfiles(const DepthGrid& grid, const DepthSlices& slic
     int n = 0;
     for (int u = c.left_u; u <= c.right_u; ++u) {
       if (slices.label[row + static_cast<size_t>(u)] != label) continue;
-      sum_x += grid.x[row + static_cast<size_t>(u)];
-      sum_z += grid.z[row + static_cast<size_t>(u)];
+      sum_x += grid.X(row + static_cast<size_t>(u));
+      sum_z += grid.Z(row + static_cast<size_t>(u));
       ++n;
     }
     if (n > 0) frontal.emplace_back(sum_z / n - top_z, sum_x / n);
@@ -64,13 +64,13 @@ CandidateProfiles ComputeProfiles(const DepthGrid& grid, const DepthSlices& slic
       if (slices.label[row + static_cast<size_t>(u)] != label) continue;
       if (first < 0) first = u;
       last = u;
-      row_z += grid.z[row + static_cast<size_t>(u)];
+      row_z += grid.Z(row + static_cast<size_t>(u));
       ++m;
     }
     if (m > 0) {
       const size_t l = row + static_cast<size_t>(first), r = row + static_cast<size_t>(last);
-      width.emplace_back(row_z / m - top_z, std::abs(across.Lateral(grid.x[l], grid.y[l]) -
-                                                     across.Lateral(grid.x[r], grid.y[r])));
+      width.emplace_back(row_z / m - top_z, std::abs(across.Lateral(grid.X(l), grid.Y(l)) -
+                                                     across.Lateral(grid.X(r), grid.Y(r))));
     }
   }
   CandidateProfiles out;

@@ -15,8 +15,8 @@ double ShoulderWidth(const DepthGrid& g, const Silhouette& sil, const Eigen::Vec
   const double z0 = top.z() - depth_below - 0.05, z1 = top.z() - depth_below + 0.05;
   double lo = 1e9, hi = -1e9;
   for (const uint32_t i : sil.pixels) {
-    if (g.z[i] < z0 || g.z[i] > z1) continue;
-    const double l = f.Lateral(g.x[i], g.y[i]);
+    if (g.Z(i) < z0 || g.Z(i) > z1) continue;
+    const double l = f.Lateral(g.X(i), g.Y(i));
     lo = std::min(lo, l);
     hi = std::max(hi, l);
   }
@@ -198,14 +198,14 @@ HandResult DetectHands(const DepthGrid& g, const HeadCandidate& head, const Silh
   // The head, chin and neck are no hand: down to 1.5 theta_h below the top, the head's width.
   const double neck_bottom = head.head_top.z() - 1.5 * head_height;
   auto is_head = [&](uint32_t i) {
-    return g.z[i] >= neck_bottom &&
-           std::abs(frame.Lateral(g.x[i], g.y[i]) - head_lateral) <= 0.5 * head.head_width;
+    return g.Z(i) >= neck_bottom &&
+           std::abs(frame.Lateral(g.X(i), g.Y(i)) - head_lateral) <= 0.5 * head.head_width;
   };
   // The face proper: below the hairline, the middle half of the head's width.
   const double face_top = head.head_top.z() - o.hairline_depth;
   auto is_face = [&](uint32_t i) {
-    return g.z[i] >= face_bottom && g.z[i] <= face_top &&
-           std::abs(frame.Lateral(g.x[i], g.y[i]) - head_lateral) <= 0.25 * head.head_width;
+    return g.Z(i) >= face_bottom && g.Z(i) <= face_top &&
+           std::abs(frame.Lateral(g.X(i), g.Y(i)) - head_lateral) <= 0.25 * head.head_width;
   };
   const bool colour = !rgb.empty();
   std::vector<int> classes(sil.pixels.size(), -1), face_classes;
@@ -221,8 +221,8 @@ HandResult DetectHands(const DepthGrid& g, const HeadCandidate& head, const Silh
   std::vector<double> raw(sil.pixels.size(), -1.0);
   for (size_t k = 0; k < sil.pixels.size(); ++k) {
     const uint32_t i = sil.pixels[k];
-    if (is_head(i) || g.z[i] < o.min_height) continue;
-    const double d = std::hypot(g.x[i] - axis_xy.x(), g.y[i] - axis_xy.y());
+    if (is_head(i) || g.Z(i) < o.min_height) continue;
+    const double d = std::hypot(g.X(i) - axis_xy.x(), g.Y(i) - axis_xy.y());
     const double s = skin.empty() || classes[k] < 0 ? 0.0 : skin[static_cast<size_t>(classes[k])];
     raw[k] = o.alpha * d + o.beta * s;
   }
@@ -252,7 +252,7 @@ HandResult DetectHands(const DepthGrid& g, const HeadCandidate& head, const Silh
     for (size_t j = 0; j < m.size(); ++j) {
       const uint32_t pj = sil.pixels[j];
       const double d2 = (g.Point(pj) - h.world).squaredNorm();
-      const bool same_side = (frame.Lateral(g.x[pj], g.y[pj]) < axis) == left_of_axis;
+      const bool same_side = (frame.Lateral(g.X(pj), g.Y(pj)) < axis) == left_of_axis;
       if (d2 < r2 || (same_side && d2 < arm2)) m[j] = -1.0;
     }
   }

@@ -64,7 +64,7 @@ class HeadModel {
   int Top(int s, int u) const {
     return top_[static_cast<size_t>(s) * static_cast<size_t>(grid_.width) + static_cast<size_t>(u)];
   }
-  double TopZ(int s, int u) const { return grid_.z[grid_.Index(u, Top(s, u))]; }
+  double TopZ(int s, int u) const { return grid_.Z(grid_.Index(u, Top(s, u))); }
   bool InSlice(int s, int u, int v) const {
     return grid_.Inside(u, v) && slices_.label[grid_.Index(u, v)] == s + 1;
   }
@@ -74,13 +74,13 @@ class HeadModel {
   bool IsMaximum(int s, int u) const {
     if (Top(s, u) < 0) return false;
     const double z = TopZ(s, u);
-    const double x = grid_.x[grid_.Index(u, Top(s, u))];
-    const double depth = grid_.range[grid_.Index(u, Top(s, u))];
+    const double x = grid_.X(grid_.Index(u, Top(s, u)));
+    const double depth = grid_.Range(grid_.Index(u, Top(s, u)));
     const int r = std::max(
         1, static_cast<int>(std::lround(o_.maximum_half_width * grid_.PixelsPerMetreU(depth))));
     for (int k = std::max(0, u - r); k <= std::min(grid_.width - 1, u + r); ++k) {
       if (k == u || Top(s, k) < 0) continue;
-      if (std::abs(grid_.x[grid_.Index(k, Top(s, k))] - x) > o_.maximum_depth_window) continue;
+      if (std::abs(grid_.X(grid_.Index(k, Top(s, k))) - x) > o_.maximum_depth_window) continue;
       const double zk = TopZ(s, k);
       if (k < u ? zk >= z : zk > z) return false;
     }
@@ -108,7 +108,7 @@ class HeadModel {
         if (++gap > max_gap) break;
         continue;
       }
-      if (std::abs(grid_.range[grid_.Index(k, v)] - grid_.range[grid_.Index(last, v)]) >
+      if (std::abs(grid_.Range(grid_.Index(k, v)) - grid_.Range(grid_.Index(last, v))) >
           o_.border_depth_step)
         break;
       last = k;
@@ -139,7 +139,7 @@ class HeadModel {
     c.top_v = Top(s, u);
     const size_t ti = grid_.Index(u, c.top_v);
     c.head_top = grid_.Point(ti);
-    c.depth = grid_.range[ti];
+    c.depth = grid_.Range(ti);
     const auto middle_px = grid_.Project(c.head_top - Eigen::Vector3d(0, 0, o_.head_height / 2));
     const auto middle = middle_px ? SlicePixelNear(s, *middle_px) : std::nullopt;
     if (!middle) return Rejection::kNoMiddle;

@@ -11,7 +11,7 @@ double NeighbourLimit(const SilhouetteOptions& o, double depth) {
 }
 
 double Distance2(const DepthGrid& g, size_t a, size_t b) {
-  const double dx = g.x[a] - g.x[b], dy = g.y[a] - g.y[b], dz = g.z[a] - g.z[b];
+  const double dx = g.X(a) - g.X(b), dy = g.Y(a) - g.Y(b), dz = g.Z(a) - g.Z(b);
   return dx * dx + dy * dy + dz * dz;
 }
 
@@ -64,7 +64,7 @@ std::vector<Silhouette> GrowSilhouettes(const DepthGrid& grid,
     out[static_cast<size_t>(r)].pixels.push_back(a);
     const int u = static_cast<int>(a % static_cast<uint32_t>(grid.width));
     const int v = static_cast<int>(a / static_cast<uint32_t>(grid.width));
-    const double limit = NeighbourLimit(options, grid.range[a]);
+    const double limit = NeighbourLimit(options, grid.Range(a));
     const double c1 = limit * limit;
     for (int k = 0; k < 4; ++k) {
       const int nu = u + du[k], nv = v + dv[k];
@@ -73,11 +73,11 @@ std::vector<Silhouette> GrowSilhouettes(const DepthGrid& grid,
       if (owner[b] >= 0 || !grid.usable[b]) continue;
       if (slice_labels != nullptr && (*slice_labels)[b] > (*slice_labels)[seed]) continue;
       if (Distance2(grid, a, b) >= c1 || Distance2(grid, seed, b) >= c2) continue;
-      const double behind = grid.x[b] - grid.x[seed];
+      const double behind = grid.X(b) - grid.X(seed);
       if (behind > options.depth_behind || -behind > options.depth_in_front) continue;
-      if (grid.z[b] > grid.z[seed] + options.above_head) continue;
+      if (grid.Z(b) > grid.Z(seed) + options.above_head) continue;
       const AcrossSight& side = across[static_cast<size_t>(r)];
-      if (std::abs(side.Lateral(grid.x[b] - grid.x[seed], grid.y[b] - grid.y[seed])) >
+      if (std::abs(side.Lateral(grid.X(b) - grid.X(seed), grid.Y(b) - grid.Y(seed))) >
           options.lateral_extent)
         continue;
       owner[b] = r;
@@ -97,8 +97,8 @@ cv::Mat FullResolutionMask(const DepthGrid& grid, const Silhouette& silhouette,
     const int gv = static_cast<int>(i / static_cast<uint32_t>(grid.width));
     // The block's pixels are a step apart on the image: along the ray their points differ from
     // the grid point's by their depth, across it by a few millimetres.
-    const auto centre = static_cast<float>(grid.range[i]);
-    const auto limit = static_cast<float>(NeighbourLimit(options, grid.range[i]));
+    const auto centre = static_cast<float>(grid.Range(i));
+    const auto limit = static_cast<float>(NeighbourLimit(options, grid.Range(i)));
     for (int v = gv * step; v < std::min((gv + 1) * step, depth.rows); ++v) {
       const float* row = depth.ptr<float>(v);
       uint8_t* out = mask.ptr<uint8_t>(v);
