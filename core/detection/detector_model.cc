@@ -79,6 +79,7 @@ Json OptionsJson(const DetectorOptions& options) {
   j["features"]["kind"] = FeatureKindName(options.features.kind);
   j["features"]["form"] = CoefficientFormName(options.features.form);
   j["detection"]["find_hands"] = options.find_hands;
+  j["hands"]["second_min_confidence"] = options.hands.second_min_confidence;
   return j;
 }
 
@@ -115,6 +116,11 @@ void ReadOptions(const Json& j, DetectorOptions& o) {
     Fail("options.features.form", "expected complex or magnitude, not " + form);
   }
   o.find_hands = Bool(j.at("detection").at("find_hands"), "options.detection.find_hands");
+  // Added after the first model files: their second hand had the first one's threshold.
+  const Json& hands = j.at("hands");
+  o.hands.second_min_confidence = hands.contains("second_min_confidence")
+                                      ? Number(hands, "options.hands", "second_min_confidence")
+                                      : o.hands.min_confidence;
 }
 
 Json FloatArray(const std::vector<float>& v) {

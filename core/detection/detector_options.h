@@ -105,8 +105,14 @@ struct HandOptions {
   double suppression_radius = 0.35;
   double arm_length = 0.65;      // on the first hand's side of the body's axis, suppressed this far
   double min_confidence = 0.55;  // M_hand at a reported hand
-  double min_height = 0.3;       // lower points are feet and shins, never hands
-  double hand_search = 0.25;     // the maximum's neighbourhood searched for its extremity
+  // M_hand at the second hand. With the other hand hidden or against the body, the maximum left
+  // after suppression is the other arm's upper part or the body's outline, just above
+  // min_confidence (docs/detection.md). Model files without it use min_confidence.
+  double second_min_confidence = 0.6;
+  double min_height = 0.5;  // lower points are legs below the knees (an adult's knee: 0.45-0.55 m)
+  // The maximum's neighbourhood searched for the arm's far end: elbow to fingertips, so that a
+  // maximum on the elbow of a hanging arm still reaches the hand.
+  double hand_search = 0.5;
   double hand_radius = 0.1;      // the hand's points around the maximum (LocalMedian)
   double hairline_depth = 0.07;  // the face's skin starts this far below the head top
   // A person is frontal (hands are searched) when the silhouette's width at the shoulders is at

@@ -120,22 +120,34 @@ std::vector<double> Smoothed(const DepthGrid& g, const Silhouette& sil,
 }
 
 // Along a hanging or bare arm M_hand is nearly flat from the elbow to the fingers: of the points
-// near the maximum that come close to it, the hand is the one farthest from the body's centroid.
+// near the maximum that come close to it, the hand is the one farthest from the arm's shoulder
+// (the arm's far end, hanging, raised or pointing; measured from the body's centroid instead, a
+// hanging arm's elbow and hand lie equally far: docs/detection.md).
 size_t Extremity(const DepthGrid& g, const Silhouette& sil, const std::vector<double>& m,
-                 size_t best, double radius) {
+                 size_t best, double radius, const Eigen::Vector3d& shoulder) {
   const Eigen::Vector3d centre = g.Point(sil.pixels[best]);
   size_t out = best;
-  double farthest = (centre - sil.centroid).squaredNorm();
+  double farthest = (centre - shoulder).squaredNorm();
   for (size_t k = 0; k < sil.pixels.size(); ++k) {
     if (m[k] < 0.9 * m[best]) continue;
     const Eigen::Vector3d p = g.Point(sil.pixels[k]);
     if ((p - centre).squaredNorm() > radius * radius) continue;
-    if (const double d = (p - sil.centroid).squaredNorm(); d > farthest) {
+    if (const double d = (p - shoulder).squaredNorm(); d > farthest) {
       farthest = d;
       out = k;
     }
   }
   return out;
+}
+
+// The shoulder joint on the side of `p`: half the shoulder width from the body's axis across the
+// line of sight, at the shoulders' height, as far along the line of sight as the centroid.
+Eigen::Vector3d ShoulderOnSideOf(const Eigen::Vector3d& p, const Silhouette& sil,
+                                 const AcrossSight& frame, double half_width, double height) {
+  const double axis = frame.Lateral(sil.centroid.x(), sil.centroid.y());
+  const double lateral = axis + (frame.Lateral(p.x(), p.y()) < axis ? -half_width : half_width);
+  const double along = frame.c * sil.centroid.x() + frame.s * sil.centroid.y();
+  return {along * frame.c - lateral * frame.s, along * frame.s + lateral * frame.c, height};
 }
 
 // The hand's position: the per-axis median of the silhouette points within `radius` of the
@@ -199,7 +211,7 @@ HandResult DetectHands(const DepthGrid& g, const HeadCandidate& head, const Silh
   const double neck_bottom = head.head_top.z() - 1.5 * head_height;
   auto is_head = [&](uint32_t i) {
     return g.Z(i) >= neck_bottom &&
-           std::abs(frame.Lateral(g.X(i), g.Y(i)) - head_lateral) <= 0.5 * head.head_width;
+           std::abs(frame.Lateral(g.X(i), g.Y(i)) - head_lateral) <= 1.0 * head.head_width;
   };
   // The face proper: below the hairline, the middle half of the head's width.
   const double face_top = head.head_top.z() - o.hairline_depth;
@@ -229,8 +241,12 @@ HandResult DetectHands(const DepthGrid& g, const HeadCandidate& head, const Silh
   std::vector<double> m = Smoothed(g, sil, raw);
   for (int hand = 0; hand < 2; ++hand) {
     const auto best = std::max_element(m.begin(), m.end());
-    if (best == m.end() || *best < o.min_confidence) break;
-    const size_t k = Extremity(g, sil, m, static_cast<size_t>(best - m.begin()), o.hand_search);
+    if (best == m.end() || *best < (hand == 0 ? o.min_confidence : o.second_min_confidence)) break;
+    const auto top = static_cast<size_t>(best - m.begin());
+    const Eigen::Vector3d shoulder =
+        ShoulderOnSideOf(g.Point(sil.pixels[top]), sil, frame, 0.5 * shoulders,
+                         head.head_top.z() - o.shoulder_depth);
+    const size_t k = Extremity(g, sil, m, top, o.hand_search, shoulder);
     const uint32_t i = sil.pixels[k];
     DetectedHand h;
     h.world = LocalMedian(g, sil, m, k, o.hand_radius);

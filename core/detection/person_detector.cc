@@ -41,8 +41,9 @@ std::vector<PersonDetection> ClassifyCandidates(const FrameCandidates& frame, co
     d.score = score;
     out.push_back(std::move(d));
   }
-  std::vector<std::pair<int, int>> seeds;
-  for (const PersonDetection& d : out) seeds.emplace_back(d.head.top_u, d.head.top_v);
+  std::vector<SilhouetteSeed> seeds;
+  for (const PersonDetection& d : out)
+    seeds.push_back({d.head.top_u, d.head.top_v, d.head.middle_v});
   std::vector<Silhouette> silhouettes =
       GrowSilhouettes(frame.grid, seeds, options.silhouette, &frame.slices.label);
   for (size_t k = 0; k < out.size(); ++k) {

@@ -36,7 +36,7 @@ void Summarise(const DepthGrid& grid, Silhouette& s) {
 }  // namespace
 
 std::vector<Silhouette> GrowSilhouettes(const DepthGrid& grid,
-                                        const std::vector<std::pair<int, int>>& seeds,
+                                        const std::vector<SilhouetteSeed>& seeds,
                                         const SilhouetteOptions& options,
                                         const std::vector<uint8_t>* slice_labels) {
   std::vector<Silhouette> out(seeds.size());
@@ -45,14 +45,20 @@ std::vector<Silhouette> GrowSilhouettes(const DepthGrid& grid,
   // (pixel, region) in the order reached: breadth first over all regions at once.
   std::vector<std::pair<uint32_t, int32_t>> queue;
   std::vector<size_t> seed_index(seeds.size());
-  for (size_t r = 0; r < seeds.size(); ++r) {
-    const auto [u, v] = seeds[r];
-    if (!grid.Inside(u, v)) continue;
+  auto start = [&](int u, int v, int32_t r) {
+    if (!grid.Inside(u, v)) return;
     const size_t i = grid.Index(u, v);
-    seed_index[r] = i;
-    if (!grid.usable[i] || owner[i] >= 0) continue;
-    owner[i] = static_cast<int32_t>(r);
-    queue.emplace_back(static_cast<uint32_t>(i), static_cast<int32_t>(r));
+    if (!grid.usable[i] || owner[i] >= 0) return;
+    const size_t top = seed_index[static_cast<size_t>(r)];
+    if (slice_labels != nullptr && (*slice_labels)[i] > (*slice_labels)[top]) return;
+    owner[i] = r;
+    queue.emplace_back(static_cast<uint32_t>(i), r);
+  };
+  for (size_t r = 0; r < seeds.size(); ++r) {
+    const SilhouetteSeed& s = seeds[r];
+    if (grid.Inside(s.u, s.v)) seed_index[r] = grid.Index(s.u, s.v);
+    start(s.u, s.v, static_cast<int32_t>(r));
+    if (s.middle_v >= 0) start(s.u, s.middle_v, static_cast<int32_t>(r));
   }
   const double c2 = options.head_distance * options.head_distance;
   std::vector<AcrossSight> across;

@@ -3,7 +3,6 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <opencv2/core/mat.hpp>
-#include <utility>
 #include <vector>
 
 #include "core/detection/depth_grid.h"
@@ -25,16 +24,25 @@ struct Silhouette {
   bool Empty() const { return pixels.empty(); }
 };
 
-// The silhouettes of the persons of one frame grown together, breadth first from all head
-// tops at once: a pixel two persons could both reach (hands touching, one person behind
-// another) goes to the one that reaches it in fewer steps, instead of both silhouettes taking
-// both persons. Seeds are (u, v) grid pixels; the result is in their order.
+// Where a silhouette starts, in grid pixels. The head top is the reference of the distance
+// bounds, and the growth also starts at the head's middle point below it (Eq. 1): a head top at
+// 3-5 m is often a mixed pixel of the head's outline, between the head and the wall and a few
+// depth steps from both, from which no neighbour is within c1 (docs/detection.md).
+struct SilhouetteSeed {
+  int u = 0, v = 0;   // the head top
+  int middle_v = -1;  // the middle point's row on the same column; -1: none
+};
+
+// The silhouettes of the persons of one frame grown together, breadth first from all heads at
+// once: a pixel two persons could both reach (hands touching, one person behind another) goes
+// to the one that reaches it in fewer steps, instead of both silhouettes taking both persons.
+// The result is in the seeds' order.
 // With `slice_labels` (DepthSlices::label), a region grows only over the binary image of its
 // seed's slice and the slices in front of it (as the paper grows M on I, with an arm pointing at
 // the sensor allowed to reach nearer): a wall or sofa just behind a person, which the distance
 // tests let through, is another slice.
 std::vector<Silhouette> GrowSilhouettes(const DepthGrid& grid,
-                                        const std::vector<std::pair<int, int>>& seeds,
+                                        const std::vector<SilhouetteSeed>& seeds,
                                         const SilhouetteOptions& options,
                                         const std::vector<uint8_t>* slice_labels = nullptr);
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <opencv2/core.hpp>
 
@@ -46,9 +47,9 @@ TEST(RunLength, RoundTripsRandomMasks) {
   sparse(cv::Rect(12, 7, 9, 20)).setTo(255);
   sparse.at<uint8_t>(8, 13) = 0;
   EXPECT_EQ(EncodeRunLength(sparse, cv::Rect(10, 5, 20, 25)), EncodeRunLength(sparse));
-  EXPECT_EQ(cv::countNonZero(DecodeRunLength(EncodeRunLength(sparse, cv::Rect(10, 5, 20, 25))) !=
-                             sparse),
-            0);
+  EXPECT_EQ(
+      cv::countNonZero(DecodeRunLength(EncodeRunLength(sparse, cv::Rect(10, 5, 20, 25))) != sparse),
+      0);
   const cv::Mat empty = cv::Mat::zeros(480, 640, CV_8UC1);
   EXPECT_EQ(EncodeRunLength(empty).size(), 4u);  // just the size
 }
@@ -168,6 +169,15 @@ TEST(DetectorModelJson, RoundTripsEveryOption) {
   EXPECT_FALSE(back.options.find_hands);
   const std::vector<float> x(12, 0.3f);
   EXPECT_DOUBLE_EQ(back.svm.Score(x.data()), m.svm.Score(x.data()));
+}
+
+TEST(DetectorModelJson, AnOlderFileGivesTheSecondHandTheFirstOnesThreshold) {
+  DetectorModel m = SmallModel();
+  m.options.hands.min_confidence = 0.5;
+  nlohmann::json j = nlohmann::json::parse(DetectorModelToJson(m));
+  ASSERT_TRUE(j["options"]["hands"].contains("second_min_confidence"));
+  j["options"]["hands"].erase("second_min_confidence");
+  EXPECT_DOUBLE_EQ(DetectorModelFromJson(j.dump()).options.hands.second_min_confidence, 0.5);
 }
 
 TEST(DetectorModelJson, RefusesWhatIsWrongNamingIt) {

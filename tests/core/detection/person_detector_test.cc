@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/detection/silhouette.h"
 #include "tests/core/detection/detection_scene.h"
 
 namespace tessera::testing {
@@ -80,6 +81,37 @@ TEST(PersonDetector, TheSameFrameGivesTheSameDetections) {
   }
 }
 
+// At 3-5 m the head top is often a mixed pixel of the head's outline, between the head and the
+// wall, from which no neighbour is within c1: grown from it alone the silhouette is that pixel;
+// grown from the head's middle point too, it is the person (docs/detection.md).
+TEST(Silhouette, GrowsPastAMixedPixelAtTheHeadTop) {
+  const DetectorOptions options;
+  const SceneFrame scene = RenderScene({StandingAt(3.8, 0.0)}, {}, /*noisy=*/false);
+  detection::FrameCandidates c = detection::ExtractCandidates(scene.frame, options);
+  const detection::Candidate* head = nullptr;
+  for (const detection::Candidate& k : c.candidates)
+    if ((k.head.head_top - scene.bodies[0].head_top).norm() < 0.1) head = &k;
+  ASSERT_NE(head, nullptr);
+  detection::DepthGrid& g = c.grid;
+  const size_t top = g.Index(head->head.top_u, head->head.top_v);
+  const Eigen::Vector3d camera = g.camera_to_world.topRightCorner<3, 1>();
+  const Eigen::Vector3d p = g.Point(top);
+  const double behind = 0.25;  // along the ray, as the Kinect's mixed pixels lie
+  const Eigen::Vector3d mixed = p + behind * (p - camera).normalized();
+  g.x[top] = static_cast<float>(mixed.x());
+  g.y[top] = static_cast<float>(mixed.y());
+  g.z[top] = static_cast<float>(mixed.z());
+  g.range[top] = static_cast<float>(g.Range(top) * (1.0 + behind / (p - camera).norm()));
+  auto grown = [&](int middle_v) {
+    const detection::SilhouetteSeed seed{head->head.top_u, head->head.top_v, middle_v};
+    return detection::GrowSilhouettes(g, {seed}, options.silhouette, &c.slices.label)
+        .front()
+        .pixels.size();
+  };
+  EXPECT_LT(grown(-1), 5u);
+  EXPECT_GT(grown(head->head.middle_v), 500u);
+}
+
 // Sec. 3.3: without the constant coefficient the features do not depend on the distance. On the
 // exact depth of one person at 2 m and at 4 m the frontal coefficients differ by at most 15% of
 // their norm and the width ones by at most 20% (the grid samples the person twice as coarsely at
@@ -130,6 +162,26 @@ TEST(HandDetection, FindsARaisedAndAHangingHandWhereTheyAre) {
   EXPECT_LT((first.world - raised.world).norm(), 0.15);
   EXPECT_EQ(first.side, "right");
   EXPECT_GT(first.confidence, DetectorOptions{}.hands.min_confidence);
+}
+
+// Bare dark arms hanging beside trousers of the skin's hue, at 3.8 m: M is flat from the elbow to
+// the fingers, and both hands are still found where they are (docs/detection.md).
+TEST(HandDetection, FindsBothHangingHandsOfBareArms) {
+  ScenePerson person = StandingAt(3.8, 0.3, false, 1.68);
+  person.spec.appearance.skin.albedo = {0.22f, 0.14f, 0.1f};
+  person.spec.appearance.bottom.albedo = {0.72f, 0.62f, 0.48f};
+  person.spec.appearance.sleeve_length = 0.1;
+  const SceneFrame scene = RenderScene({person}, {});
+  const auto found = Detect(scene);
+  ASSERT_EQ(found.size(), 1u);
+  const detection::HandResult& hands = found.front().hands;
+  ASSERT_EQ(hands.hands.size(), 2u) << "width ratio " << hands.width_ratio;
+  for (const synth::BodyHand& truth : scene.bodies[0].hands) {
+    double nearest = 1e9;
+    for (const detection::DetectedHand& h : hands.hands)
+      nearest = std::min(nearest, (h.world - truth.world).norm());
+    EXPECT_LT(nearest, 0.15) << truth.side << " hand at z " << truth.world.z();
+  }
 }
 
 TEST(HandDetection, NoHandsForAPersonSeenFromTheSide) {
