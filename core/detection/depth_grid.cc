@@ -11,7 +11,7 @@ namespace {
 constexpr float kNan = std::numeric_limits<float>::quiet_NaN();
 
 // Grid pixels carry their depth and the image pixel it came from until the end; the world points
-// are computed once, for the pixels that are left (MakeDepthGrid).
+// are computed once, after the clean-ups (MakeDepthGrid).
 struct RawGrid {
   std::vector<float> u, v;  // image pixel of the point
 };

@@ -207,11 +207,12 @@ HandResult DetectHands(const DepthGrid& g, const HeadCandidate& head, const Silh
   if (!result.frontal) return result;
   const double head_lateral = frame.Lateral(head.head_top.x(), head.head_top.y());
   const double face_bottom = head.head_top.z() - head_height;
-  // The head, chin and neck are no hand: down to 1.5 theta_h below the top, the head's width.
+  // The head with its hair, the chin and the neck are no hand: down to 1.5 theta_h below the top,
+  // a head's width to either side of the head's centre (docs/detection.md).
   const double neck_bottom = head.head_top.z() - 1.5 * head_height;
   auto is_head = [&](uint32_t i) {
     return g.Z(i) >= neck_bottom &&
-           std::abs(frame.Lateral(g.X(i), g.Y(i)) - head_lateral) <= 1.0 * head.head_width;
+           std::abs(frame.Lateral(g.X(i), g.Y(i)) - head_lateral) <= head.head_width;
   };
   // The face proper: below the hairline, the middle half of the head's width.
   const double face_top = head.head_top.z() - o.hairline_depth;

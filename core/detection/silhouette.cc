@@ -103,7 +103,7 @@ cv::Mat FullResolutionMask(const DepthGrid& grid, const Silhouette& silhouette,
     const int gv = static_cast<int>(i / static_cast<uint32_t>(grid.width));
     // The block's pixels are a step apart on the image: along the ray their points differ from
     // the grid point's by their depth, across it by a few millimetres.
-    const auto centre = static_cast<float>(grid.Range(i));
+    const float centre = grid.range[i];
     const auto limit = static_cast<float>(NeighbourLimit(options, grid.Range(i)));
     for (int v = gv * step; v < std::min((gv + 1) * step, depth.rows); ++v) {
       const float* row = depth.ptr<float>(v);
