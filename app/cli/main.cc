@@ -22,7 +22,7 @@ void OnInterrupt(int) {
 }
 
 int PrintError(const std::string& where, const std::string& what, int status) {
-  std::cerr << "tessera: error: " << (where.empty() ? "" : where + ": ") << what << "\n";
+  std::cerr << "tessera: error: " << tessera::ErrorLine(where, what) << "\n";
   return status;
 }
 

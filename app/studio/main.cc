@@ -1,11 +1,44 @@
+// tessera-studio [PROJECT] [--annotator NAME] (docs/studio.md).
 #include <QApplication>
+#include <QCommandLineParser>
+#include <memory>
+#include <string_view>
 
+#include "tessera/version.h"
 #include "ui/main_window.h"
 
+namespace {
+
+bool AsksForHelpOrVersion(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    if (a == "-h" || a == "--help" || a == "--help-all" || a == "-v" || a == "--version")
+      return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  QApplication app(argc, argv);
-  QApplication::setApplicationName("Tessera Studio");
-  tessera::ui::MainWindow window;
+  // --help and --version answer without a display, as on a cluster's login node.
+  std::unique_ptr<QCoreApplication> app = AsksForHelpOrVersion(argc, argv)
+                                              ? std::make_unique<QCoreApplication>(argc, argv)
+                                              : std::make_unique<QApplication>(argc, argv);
+  QCoreApplication::setOrganizationName("Tessera");
+  QCoreApplication::setApplicationName("Tessera Studio");
+  QCoreApplication::setApplicationVersion(TESSERA_VERSION);
+  QCommandLineParser parser;
+  parser.setApplicationDescription("Tessera Studio: annotate, review and browse Tessera projects");
+  parser.addHelpOption();
+  parser.addVersionOption();
+  parser.addPositionalArgument("PROJECT", "the project file to open (e.g. lab.db)", "[PROJECT]");
+  const QCommandLineOption annotator("annotator", "the annotator whose votes you cast", "NAME");
+  parser.addOption(annotator);
+  parser.process(*app);
+  tessera::ui::MainWindow window(parser.value(annotator));
+  if (!parser.positionalArguments().isEmpty())
+    window.OpenProject(parser.positionalArguments().front());
   window.show();
-  return QApplication::exec();
+  return QCoreApplication::exec();
 }

@@ -24,6 +24,11 @@ class InputError : public std::runtime_error {
   std::string where_;
 };
 
+// The one line the CLI prints after `tessera: error: ` and the Studio shows: "<where>: <what>".
+inline std::string ErrorLine(const std::string& where, const std::string& what) {
+  return where.empty() ? what : where + ": " + what;
+}
+
 // The user asked a long job to stop; not an error, but the job's output is not written.
 class Cancelled : public std::runtime_error {
  public:
