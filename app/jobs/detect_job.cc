@@ -92,27 +92,15 @@ DetectorRun RunOf(const RecordingRow& recording, const std::vector<FrameRow>& fr
   return run;
 }
 
-DetectedRecording DetectRecording(ProjectDatabase& db, const RecordingRow& recording,
-                                  const DetectOptions& options, DetectorPool& pool,
-                                  ProgressSink& progress, int64_t& done, int64_t total,
-                                  const std::stop_token& stop) {
-  FrameFilter filter;
-  filter.recording_id = recording.id;
-  const std::vector<FrameRow> frames = db.Frames(filter);
-  OrderedWork<std::vector<FoundDetection>> work(
-      frames.size(), WorkerThreads(options.threads, frames.size()),
-      [&](size_t i) {
-        const detection::DetectorFrame frame = DecodeForDetector(recording, frames[i]);
-        return pool.With([&](FrameDetector& d) { return d.Detect(frame, true); });
-      },
-      stop);
-  std::vector<std::vector<FoundDetection>> found(frames.size());
+// One recording's detections, tracked and stored in one transaction.
+DetectedRecording StoreRecording(ProjectDatabase& db, const RecordingRow& recording,
+                                 const std::vector<FrameRow>& frames,
+                                 const std::vector<std::vector<FoundDetection>>& found,
+                                 const DetectOptions& options, const std::stop_token& stop) {
   std::vector<tracking::FrameDetections> positions(frames.size());
   for (size_t i = 0; i < frames.size(); ++i) {
-    found[i] = work.Take(i);
     positions[i].timestamp = frames[i].entry.timestamp;
     for (const FoundDetection& d : found[i]) positions[i].positions.push_back(d.head_top.head<2>());
-    progress.Report("detecting", ++done, total);
   }
   ThrowIfStopped(stop);
   const tracking::TrackingResult tracks = tracking::LinkTracks(positions, options.tracker);
@@ -203,7 +191,7 @@ std::vector<FoundDetection> FrameDetector::Detect(const detection::DetectorFrame
       const PixelBox& b = d.box();
       f.silhouette = detection::EncodeRunLength(
           detection::FullResolutionMask(candidates.grid, d.silhouette, frame.depth, o.silhouette),
-          cv::Rect(b.x0, b.y0, b.Width(), b.Height()));
+          frame.depth.size(), cv::Point(b.x0, b.y0));
     }
     out.push_back(std::move(f));
   }
@@ -216,14 +204,41 @@ DetectResult RunDetect(const DetectOptions& options, ProgressSink& progress,
   const std::optional<detection::DetectorModel> model = ModelFor(options.detector, options.model);
   auto db = ProjectDatabase::Open(options.project, ProjectDatabase::Access::kWrite);
   const std::vector<RecordingRow> recordings = DetectorRecordings(db, options.recordings, false);
-  int64_t total = 0;
-  for (const RecordingRow& r : recordings) total += r.frame_count;
+  // One queue over the frames of all recordings: the workers go on with the next recording's
+  // frames while this thread tracks and stores the one before (docs/PERFORMANCE.md).
+  std::vector<std::vector<FrameRow>> frames(recordings.size());
+  struct Item {
+    size_t recording, frame;
+  };
+  std::vector<Item> items;
+  for (size_t r = 0; r < recordings.size(); ++r) {
+    FrameFilter filter;
+    filter.recording_id = recordings[r].id;
+    frames[r] = db.Frames(filter);
+    for (size_t f = 0; f < frames[r].size(); ++f) items.push_back({r, f});
+  }
+  const auto total = static_cast<int64_t>(items.size());
   DetectorPool pool(options.detector, model ? &*model : nullptr);
   const auto start = std::chrono::steady_clock::now();
+  // A frame's detections are small: 64 of them waiting (two recordings of the demo) cost little.
+  OrderedWork<std::vector<FoundDetection>> work(
+      items.size(), WorkerThreads(options.threads, items.size()),
+      [&](size_t k) {
+        const Item& item = items[k];
+        const detection::DetectorFrame frame =
+            DecodeForDetector(recordings[item.recording], frames[item.recording][item.frame]);
+        return pool.With([&](FrameDetector& d) { return d.Detect(frame, true); });
+      },
+      stop, 64);
   DetectResult result;
-  int64_t done = 0;
-  for (const RecordingRow& r : recordings) {
-    result.recordings.push_back(DetectRecording(db, r, options, pool, progress, done, total, stop));
+  size_t next = 0;
+  for (size_t r = 0; r < recordings.size(); ++r) {
+    std::vector<std::vector<FoundDetection>> found(frames[r].size());
+    for (auto& f : found) {
+      f = work.Take(next++);
+      progress.Report("detecting", static_cast<int64_t>(next), total);
+    }
+    result.recordings.push_back(StoreRecording(db, recordings[r], frames[r], found, options, stop));
     result.frames += result.recordings.back().frames;
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -22,8 +22,13 @@ namespace tessera {
 template <typename Result>
 class OrderedWork {
  public:
-  OrderedWork(size_t count, int threads, std::function<Result(size_t)> work, std::stop_token stop)
-      : count_(count), work_(std::move(work)), window_(2 * static_cast<size_t>(threads) + 2) {
+  // At most `window` results wait to be taken (0: twice the threads and two more, for results
+  // as large as a frame).
+  OrderedWork(size_t count, int threads, std::function<Result(size_t)> work, std::stop_token stop,
+              size_t window = 0)
+      : count_(count),
+        work_(std::move(work)),
+        window_(window > 0 ? window : 2 * static_cast<size_t>(threads) + 2) {
     for (int i = 0; i < threads; ++i) workers_.emplace_back([this, stop] { Work(stop); });
   }
   ~OrderedWork() {

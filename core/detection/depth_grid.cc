@@ -10,62 +10,88 @@ namespace {
 
 constexpr float kNan = std::numeric_limits<float>::quiet_NaN();
 
-// Grid pixels carry their depth and the image pixel it came from until the end; the world points
-// are computed once, after the clean-ups (MakeDepthGrid).
+// The grid's passes run on vectors; each also has an AVX2 version, chosen when the program starts
+// on a processor that has it (GCC's function multiversioning; no FMA, so both give the same
+// numbers). docs/PERFORMANCE.md has the figures.
+
+// Grid pixels carry their depth and where in their block it was measured until the end; the world
+// points are computed once, after the clean-ups (MakeDepthGrid).
 struct RawGrid {
-  std::vector<float> u, v;  // image pixel of the point
+  // Image pixel of the point: (gu step + du, gv step + dv). 16 bits: with bytes the loop of
+  // ComputePoints mixes lane widths GCC 12 does not put on vectors.
+  std::vector<uint16_t> du, dv;
 };
 
-void ComputePoints(DepthGrid& g, const RawGrid& raw, double floor_margin, double max_height) {
+__attribute__((target_clones("avx2", "default"))) void ComputePoints(DepthGrid& g,
+                                                                     const RawGrid& raw,
+                                                                     double floor_margin,
+                                                                     double max_height) {
   const Intrinsics& k = g.intrinsics;
-  const Eigen::Matrix3d r = g.camera_to_world.topLeftCorner<3, 3>();
-  const Eigen::Vector3d t = g.camera_to_world.topRightCorner<3, 1>();
-  // a = (u - cx) / fx and b = (v - cy) / fy of every image column and row, divided once.
-  std::vector<double> column(static_cast<size_t>(k.width)), row(static_cast<size_t>(k.height));
-  for (size_t u = 0; u < column.size(); ++u) column[u] = (static_cast<double>(u) - k.cx) / k.fx;
-  for (size_t v = 0; v < row.size(); ++v) row[v] = (static_cast<double>(v) - k.cy) / k.fy;
-  // Without branches: a missing depth (NaN) gives NaN coordinates and an unusable point, and the
-  // holes are scattered, so a test per pixel would be mispredicted (docs/PERFORMANCE.md).
-  for (size_t i = 0; i < g.range.size(); ++i) {
-    const double d = g.Range(i);
-    const double a = column[static_cast<size_t>(raw.u[i])], b = row[static_cast<size_t>(raw.v[i])];
-    // World = d (r (a, b, 1)) + t.
-    const double x = d * (r(0, 0) * a + r(0, 1) * b + r(0, 2)) + t.x();
-    const double y = d * (r(1, 0) * a + r(1, 1) * b + r(1, 2)) + t.y();
-    const double z = d * (r(2, 0) * a + r(2, 1) * b + r(2, 2)) + t.z();
-    g.x[i] = static_cast<float>(x);
-    g.y[i] = static_cast<float>(y);
-    g.z[i] = static_cast<float>(z);
-    g.usable[i] = z > floor_margin && z < max_height ? 1 : 0;
+  // Single precision throughout (the grid stores floats) and nothing looked up per pixel, so the
+  // compiler runs the loop on vectors; a missing depth (NaN) gives NaN coordinates and an
+  // unusable point without a branch (docs/PERFORMANCE.md).
+  const Eigen::Matrix4f m = g.camera_to_world.cast<float>();
+  // Scalars, not the matrix's elements: the compiler keeps them in registers across the stores.
+  const float r00 = m(0, 0), r01 = m(0, 1), r02 = m(0, 2), tx = m(0, 3);
+  const float r10 = m(1, 0), r11 = m(1, 1), r12 = m(1, 2), ty = m(1, 3);
+  const float r20 = m(2, 0), r21 = m(2, 1), r22 = m(2, 2), tz = m(2, 3);
+  const auto inv_fx = static_cast<float>(1.0 / k.fx), inv_fy = static_cast<float>(1.0 / k.fy);
+  const auto cx = static_cast<float>(k.cx), cy = static_cast<float>(k.cy);
+  const auto low = static_cast<float>(floor_margin), high = static_cast<float>(max_height);
+  // Plain pointers and local sizes, so no store can be taken to change them.
+  const int width = g.width, height = g.height, step = g.step;
+  const float* range = g.range.data();
+  const uint16_t* du = raw.du.data();
+  const uint16_t* dv = raw.dv.data();
+  float *x = g.x.data(), *y = g.y.data(), *z = g.z.data();
+  uint8_t* usable = g.usable.data();
+  for (int gv = 0; gv < height; ++gv) {
+    const size_t row = static_cast<size_t>(gv) * static_cast<size_t>(width);
+    const float* d = range + row;
+    const uint16_t *row_du = du + row, *row_dv = dv + row;
+    float *row_x = x + row, *row_y = y + row, *row_z = z + row;
+    const auto v0 = static_cast<float>(gv * step);
+    for (int gu = 0; gu < width; ++gu) {
+      const float a = (static_cast<float>(gu * step + row_du[gu]) - cx) * inv_fx;
+      const float b = (v0 + static_cast<float>(row_dv[gu]) - cy) * inv_fy;
+      // World = d (r (a, b, 1)) + t.
+      row_x[gu] = d[gu] * (r00 * a + r01 * b + r02) + tx;
+      row_y[gu] = d[gu] * (r10 * a + r11 * b + r12) + ty;
+      row_z[gu] = d[gu] * (r20 * a + r21 * b + r22) + tz;
+    }
   }
+  // Its own pass, for the same reason as the 16-bit offsets.
+  const size_t n = g.z.size();
+  for (size_t i = 0; i < n; ++i) usable[i] = (z[i] > low) & (z[i] < high);
 }
 
 // The nearest point of each step x step block: a person in front of the background keeps its
-// outline.
-void NearestOfBlocks(const cv::Mat& depth, DepthGrid& g, RawGrid& raw) {
+// outline. Missing depth (NaN, 0) compares as infinitely far.
+__attribute__((target_clones("avx2", "default"))) void NearestOfBlocks(const cv::Mat& depth,
+                                                                       DepthGrid& g, RawGrid& raw) {
+  constexpr float kInf = std::numeric_limits<float>::infinity();
   const int step = g.step;
   if (step == 2 && depth.cols % 2 == 0 && depth.rows % 2 == 0) {
-    // The usual grid, without the inner loops: the nearest of four pixels.
+    // The usual grid, without inner loops or branches, so it runs on vectors: the nearest of
+    // four pixels.
     for (int gv = 0; gv < g.height; ++gv) {
       const float* r0 = depth.ptr<float>(2 * gv);
       const float* r1 = depth.ptr<float>(2 * gv + 1);
       float* out = &g.range[g.Index(0, gv)];
-      float* out_u = &raw.u[g.Index(0, gv)];
-      float* out_v = &raw.v[g.Index(0, gv)];
-      constexpr float kInf = std::numeric_limits<float>::infinity();
-      // Missing depth (NaN, 0) compares as infinitely far; written without branches.
-      auto depth_or_inf = [](float x) { return x > 0.0f ? x : kInf; };
+      uint16_t* out_u = &raw.du[g.Index(0, gv)];
+      uint16_t* out_v = &raw.dv[g.Index(0, gv)];
       for (int gu = 0; gu < g.width; ++gu) {
-        const int u = 2 * gu;
-        const float a = depth_or_inf(r0[u]), b = depth_or_inf(r0[u + 1]);
-        const float c = depth_or_inf(r1[u]), d = depth_or_inf(r1[u + 1]);
+        const float p = r0[2 * gu], q = r0[2 * gu + 1], s = r1[2 * gu], w = r1[2 * gu + 1];
+        const float a = p > 0.0f ? p : kInf, b = q > 0.0f ? q : kInf;
+        const float c = s > 0.0f ? s : kInf, d = w > 0.0f ? w : kInf;
         const float top = std::min(a, b), bottom = std::min(c, d);
         const float best = std::min(top, bottom);
-        const bool lower = bottom < top;
-        const bool right = lower ? d < c : b < a;
-        out[gu] = best == kInf ? kNan : best;
-        out_u[gu] = static_cast<float>(u + (right ? 1 : 0));
-        out_v[gu] = static_cast<float>(2 * gv + (lower ? 1 : 0));
+        // 0/1 arithmetic, not a choice: a conditional here keeps the loop off vectors.
+        const int lower = bottom < top ? 1 : 0;
+        const int right = (lower & (d < c ? 1 : 0)) | ((1 - lower) & (b < a ? 1 : 0));
+        out[gu] = best < kInf ? best : kNan;
+        out_u[gu] = static_cast<uint16_t>(right);
+        out_v[gu] = static_cast<uint16_t>(lower);
       }
     }
     return;
@@ -73,7 +99,7 @@ void NearestOfBlocks(const cv::Mat& depth, DepthGrid& g, RawGrid& raw) {
   for (int gv = 0; gv < g.height; ++gv) {
     const int v_end = std::min((gv + 1) * step, depth.rows);
     for (int gu = 0; gu < g.width; ++gu) {
-      float best = std::numeric_limits<float>::infinity();
+      float best = kInf;
       int bu = 0, bv = 0;
       const int u_end = std::min((gu + 1) * step, depth.cols);
       for (int v = gv * step; v < v_end; ++v) {
@@ -81,18 +107,46 @@ void NearestOfBlocks(const cv::Mat& depth, DepthGrid& g, RawGrid& raw) {
         for (int u = gu * step; u < u_end; ++u) {
           if (row[u] > 0.0f && row[u] < best) {
             best = row[u];
-            bu = u;
-            bv = v;
+            bu = u - gu * step;
+            bv = v - gv * step;
           }
         }
       }
       if (!std::isfinite(best)) continue;
       const size_t i = g.Index(gu, gv);
       g.range[i] = best;
-      raw.u[i] = static_cast<float>(bu);
-      raw.v[i] = static_cast<float>(bv);
+      raw.du[i] = static_cast<uint16_t>(bu);
+      raw.dv[i] = static_cast<uint16_t>(bv);
     }
   }
+}
+
+// The value std::nth_element would put at position n / 2 of values[0, n): the one of rank n / 2,
+// ties ranked by position. For windows of up to kSmall values every rank is counted against all
+// kSmall slots (the unused ones +inf) without a branch, so it runs on vectors: twice as fast as
+// nth_element on the hole fill's windows (docs/PERFORMANCE.md).
+constexpr size_t kSmall = 24;  // the default window (radius 2) without its missing centre
+// Inlined, so each version of FillHoles has its own.
+[[gnu::always_inline]] inline float Median(std::vector<float>& values, size_t n) {
+  if (n > kSmall) {
+    const auto middle = values.begin() + static_cast<std::ptrdiff_t>(n / 2);
+    std::nth_element(values.begin(), middle, values.begin() + static_cast<std::ptrdiff_t>(n));
+    return *middle;
+  }
+  float* a = values.data();
+  std::fill(a + n, a + kSmall, std::numeric_limits<float>::infinity());
+  const int half = static_cast<int>(n / 2);
+  float median = a[0];
+  for (size_t i = 0; i < n; ++i) {
+    const float x = a[i];
+    int less = 0, tied_before = 0;  // two sums: one condition would keep the loop off vectors
+    for (int j = 0; j < static_cast<int>(kSmall); ++j) {
+      less += a[j] < x ? 1 : 0;
+      tied_before += (a[j] == x && j < static_cast<int>(i)) ? 1 : 0;
+    }
+    median = less + tied_before == half ? x : median;
+  }
+  return median;
 }
 
 // Counts of measured pixels over rectangles in O(1): a summed-area table.
@@ -159,20 +213,19 @@ DepthGrid MakeDepthGrid(const cv::Mat& depth, const Intrinsics& intrinsics,
   grid.z.resize(n);
   grid.range.assign(n, kNan);
   grid.usable.assign(n, 0);
-  RawGrid raw{std::vector<float>(n), std::vector<float>(n)};
+  RawGrid raw{std::vector<uint16_t>(n, 0), std::vector<uint16_t>(n, 0)};
   NearestOfBlocks(depth, grid, raw);
   if (options.min_neighbours > 0) RemoveFlyingPixels(grid, options.min_neighbours);
   if (options.fill_radius > 0) {
-    for (const size_t i : FillHoles(grid, options.fill_radius, 0.1)) {
-      raw.u[i] = static_cast<float>(static_cast<int>(i % static_cast<size_t>(grid.width)) * step);
-      raw.v[i] = static_cast<float>(static_cast<int>(i / static_cast<size_t>(grid.width)) * step);
-    }
+    // A filled pixel stands for its block's first pixel.
+    for (const size_t i : FillHoles(grid, options.fill_radius, 0.1)) raw.du[i] = raw.dv[i] = 0;
   }
   ComputePoints(grid, raw, options.floor_margin, options.max_height);
   return grid;
 }
 
-void RemoveFlyingPixels(DepthGrid& g, int min_neighbours) {
+__attribute__((target_clones("avx2", "default"))) void RemoveFlyingPixels(DepthGrid& g,
+                                                                          int min_neighbours) {
   // A copy with a border of NaN: every pixel has 8 neighbours to compare, none needs a test.
   const size_t w = static_cast<size_t>(g.width) + 2;
   std::vector<float> padded(w * (static_cast<size_t>(g.height) + 2), kNan);
@@ -195,11 +248,14 @@ void RemoveFlyingPixels(DepthGrid& g, int min_neighbours) {
   }
 }
 
-std::vector<size_t> FillHoles(DepthGrid& g, int radius, double spread) {
+__attribute__((target_clones("avx2", "default"))) std::vector<size_t> FillHoles(DepthGrid& g,
+                                                                                int radius,
+                                                                                double spread) {
   const Integral measured(g);
   std::vector<size_t> holes;
   std::vector<float> fill;
-  std::vector<float> around(static_cast<size_t>((2 * radius + 1) * (2 * radius + 1)));
+  std::vector<float> around(
+      std::max(kSmall, static_cast<size_t>((2 * radius + 1) * (2 * radius + 1))));
   for (int v = 0; v < g.height; ++v) {
     const int v0 = std::max(0, v - radius), v1 = std::min(g.height - 1, v + radius);
     for (int u = 0; u < g.width; ++u) {
@@ -210,16 +266,16 @@ std::vector<size_t> FillHoles(DepthGrid& g, int radius, double spread) {
       if (measured.Count(u0, v0, u - 1, v1) == 0 || measured.Count(u + 1, v0, u1, v1) == 0 ||
           measured.Count(u0, v0, u1, v - 1) == 0 || measured.Count(u0, v + 1, u1, v1) == 0)
         continue;
-      // The window's measured depths; only their median needs an order.
+      // The window's measured depths.
       size_t n = 0;
       for (int b = v0; b <= v1; ++b) {
         const float* row = &g.range[g.Index(0, b)];
-        for (int a = u0; a <= u1; ++a)
-          if (row[a] > 0.0f) around[n++] = row[a];
+        for (int a = u0; a <= u1; ++a) {  // without a branch: a missing depth is overwritten
+          around[n] = row[a];
+          n += row[a] > 0.0f ? 1 : 0;
+        }
       }
-      const auto middle = around.begin() + static_cast<std::ptrdiff_t>(n / 2);
-      std::nth_element(around.begin(), middle, around.begin() + static_cast<std::ptrdiff_t>(n));
-      const float median = *middle;
+      const float median = Median(around, n);
       const auto lo = static_cast<float>(static_cast<double>(median) - spread);
       const auto hi = static_cast<float>(static_cast<double>(median) + spread);
       const size_t near = static_cast<size_t>(

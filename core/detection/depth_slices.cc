@@ -66,20 +66,26 @@ DepthSlices SliceByDepth(const DepthGrid& grid, const CandidateOptions& options)
   const size_t bins = static_cast<size_t>(std::ceil(options.max_range / a));
   slices.histogram.assign(bins, 0);
   const size_t n = grid.usable.size();
-  std::vector<int32_t> bin_of(n, -1);
+  // Without branches, as the points in no bin are scattered: bin `bins` takes them and gets
+  // label 0. A product, not a division per point (a bin edge may move by a rounding error).
+  std::vector<uint32_t> bin_of(n);
+  std::vector<int> counts(bins + 1, 0);
+  const double per_bin = 1.0 / a;
+  const auto none = static_cast<uint32_t>(bins);
   for (size_t i = 0; i < n; ++i) {
-    if (!grid.usable[i]) continue;
     const double x = grid.X(i);
-    if (!(x >= 0.0) || x >= options.max_range) continue;
-    const auto bin = static_cast<size_t>(x / a);
-    if (bin >= bins) continue;
-    bin_of[i] = static_cast<int32_t>(bin);
-    ++slices.histogram[bin];
+    const bool in = grid.usable[i] != 0 && x >= 0.0 && x < options.max_range;  // NaN: out
+    const auto bin = std::min(static_cast<uint32_t>((in ? x : 0.0) * per_bin), none);
+    bin_of[i] = in ? bin : none;
+    ++counts[bin_of[i]];
   }
+  std::copy_n(counts.begin(), bins, slices.histogram.begin());
   const std::vector<int> minima = SignificantMinima(slices.histogram, options.valley_ratio);
   slices.count = std::min<int>(static_cast<int>(minima.size()) + 1, 255);
-  // Slice of each bin, and for the bins holding a cut the slice of their far half.
-  std::vector<uint8_t> near_label(bins), far_label(bins);
+  // Slice of each bin, and for the bins holding a cut the slice of their far half; the bin of no
+  // slice has label 0 either way.
+  std::vector<uint8_t> near_label(bins + 1, 0), far_label(bins + 1, 0);
+  std::vector<double> middle(bins + 1, 0.0);
   size_t next = 0;
   for (size_t b = 0; b < bins; ++b) {
     while (next < minima.size() && static_cast<size_t>(minima[next]) < b) ++next;
@@ -87,15 +93,15 @@ DepthSlices SliceByDepth(const DepthGrid& grid, const CandidateOptions& options)
     const bool cut_here = next < minima.size() && static_cast<size_t>(minima[next]) == b;
     near_label[b] = static_cast<uint8_t>(before + 1);
     far_label[b] = static_cast<uint8_t>((cut_here ? std::min(before + 1, 254) : before) + 1);
+    middle[b] = (static_cast<double>(b) + 0.5) * a;
   }
   for (int m : minima) slices.cuts.push_back((m + 0.5) * a);
-  slices.label.assign(n, 0);
+  slices.label.resize(n);
   for (size_t i = 0; i < n; ++i) {
-    const int32_t b = bin_of[i];
-    if (b < 0) continue;
-    const auto bb = static_cast<size_t>(b);
-    const bool far_half = grid.X(i) >= (b + 0.5) * a;
-    slices.label[i] = far_half ? far_label[bb] : near_label[bb];
+    const uint32_t b = bin_of[i];
+    const int far_half = grid.X(i) >= middle[b] ? 1 : 0;
+    slices.label[i] =
+        static_cast<uint8_t>(near_label[b] + far_half * (far_label[b] - near_label[b]));
   }
   return slices;
 }

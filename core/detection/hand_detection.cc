@@ -92,30 +92,35 @@ std::vector<double> SkinWeights(const std::vector<int>& face_classes, const Hand
 // single outline pixel would otherwise make it the maximum of D.
 std::vector<double> Smoothed(const DepthGrid& g, const Silhouette& sil,
                              const std::vector<double>& raw) {
-  // Grid-sized and all -1 between calls: only the silhouette's entries are set, and reset below,
-  // so a person costs its own pixels, not the frame's.
-  thread_local std::vector<int32_t> position;
-  position.resize(g.usable.size(), -1);
-  for (size_t k = 0; k < sil.pixels.size(); ++k) position[sil.pixels[k]] = static_cast<int32_t>(k);
+  // The values on a grid of the silhouette's box with a border of one pixel, -1 where there is
+  // none: neighbours are read without tests or lookups (docs/PERFORMANCE.md).
+  const int step = g.step;
+  const int u0 = sil.box.x0 / step - 1, v0 = sil.box.y0 / step - 1;
+  const int w = (sil.box.x1 + step - 1) / step - u0 + 1;
+  const int h = (sil.box.y1 + step - 1) / step - v0 + 1;
+  std::vector<double> value(static_cast<size_t>(w) * static_cast<size_t>(h), -1.0);
+  std::vector<size_t> at(sil.pixels.size());
+  const auto width = static_cast<uint32_t>(g.width);
+  for (size_t k = 0; k < sil.pixels.size(); ++k) {
+    const int u = static_cast<int>(sil.pixels[k] % width) - u0;
+    const int v = static_cast<int>(sil.pixels[k] / width) - v0;
+    at[k] = static_cast<size_t>(v) * static_cast<size_t>(w) + static_cast<size_t>(u);
+    value[at[k]] = raw[k];
+  }
   std::vector<double> out(raw.size(), -1.0);
+  const auto row = static_cast<size_t>(w);
   for (size_t k = 0; k < sil.pixels.size(); ++k) {
     if (raw[k] < 0.0) continue;
-    const int u = static_cast<int>(sil.pixels[k] % static_cast<uint32_t>(g.width));
-    const int v = static_cast<int>(sil.pixels[k] / static_cast<uint32_t>(g.width));
     double sum = 0.0;
     int n = 0;
-    for (int dv = -1; dv <= 1; ++dv) {
-      for (int du = -1; du <= 1; ++du) {
-        if (!g.Inside(u + du, v + dv)) continue;
-        const int32_t j = position[g.Index(u + du, v + dv)];
-        if (j < 0 || raw[static_cast<size_t>(j)] < 0.0) continue;
-        sum += raw[static_cast<size_t>(j)];
-        ++n;
-      }
+    for (const size_t j : {at[k] - row - 1, at[k] - row, at[k] - row + 1, at[k] - 1, at[k],
+                           at[k] + 1, at[k] + row - 1, at[k] + row, at[k] + row + 1}) {
+      const bool some = value[j] >= 0.0;
+      sum += some ? value[j] : 0.0;
+      n += some ? 1 : 0;
     }
     out[k] = sum / n;
   }
-  for (const uint32_t i : sil.pixels) position[i] = -1;
   return out;
 }
 
@@ -235,7 +240,8 @@ HandResult DetectHands(const DepthGrid& g, const HeadCandidate& head, const Silh
   for (size_t k = 0; k < sil.pixels.size(); ++k) {
     const uint32_t i = sil.pixels[k];
     if (is_head(i) || g.Z(i) < o.min_height) continue;
-    const double d = std::hypot(g.X(i) - axis_xy.x(), g.Y(i) - axis_xy.y());
+    const double dx = g.X(i) - axis_xy.x(), dy = g.Y(i) - axis_xy.y();
+    const double d = std::sqrt(dx * dx + dy * dy);  // hypot's care for overflow costs here
     const double s = skin.empty() || classes[k] < 0 ? 0.0 : skin[static_cast<size_t>(classes[k])];
     raw[k] = o.alpha * d + o.beta * s;
   }

@@ -1,5 +1,6 @@
 #include "core/detection/run_length.h"
 
+#include <cstring>
 #include <stdexcept>
 
 namespace tessera::detection {
@@ -24,32 +25,51 @@ uint64_t GetVarint(const std::vector<uint8_t>& in, size_t& pos) {
   throw std::invalid_argument("run-length mask: a number is too long");
 }
 
+// The first pixel from `p` on that is not `set` (set = non-0), or `end`: a silhouette's rows are
+// a few long runs, found a word at a time rather than a pixel at a time.
+const uint8_t* RunEnd(const uint8_t* p, const uint8_t* end, bool set) {
+  if (set) {
+    const void* zero = std::memchr(p, 0, static_cast<size_t>(end - p));
+    return zero ? static_cast<const uint8_t*>(zero) : end;
+  }
+  for (uint64_t word = 0; end - p >= 8; p += 8) {
+    std::memcpy(&word, p, 8);
+    if (word != 0) break;
+  }
+  while (p < end && *p == 0) ++p;
+  return p;
+}
+
 }  // namespace
 
 std::vector<uint8_t> EncodeRunLength(const cv::Mat& mask) {
-  return EncodeRunLength(mask, cv::Rect(0, 0, mask.cols, mask.rows));
+  return EncodeRunLength(mask, mask.size(), cv::Point(0, 0));
 }
 
-std::vector<uint8_t> EncodeRunLength(const cv::Mat& mask, const cv::Rect& box) {
-  if (mask.type() != CV_8UC1) throw std::invalid_argument("EncodeRunLength: mask is not CV_8UC1");
-  const cv::Rect r = box & cv::Rect(0, 0, mask.cols, mask.rows);
+std::vector<uint8_t> EncodeRunLength(const cv::Mat& box_mask, const cv::Size& image,
+                                     const cv::Point& origin) {
+  if (box_mask.type() != CV_8UC1)
+    throw std::invalid_argument("EncodeRunLength: mask is not CV_8UC1");
+  const cv::Rect r = cv::Rect(origin, box_mask.size()) & cv::Rect(cv::Point(0, 0), image);
   std::vector<uint8_t> out;
-  PutVarint(out, static_cast<uint64_t>(mask.cols));
-  PutVarint(out, static_cast<uint64_t>(mask.rows));
+  PutVarint(out, static_cast<uint64_t>(image.width));
+  PutVarint(out, static_cast<uint64_t>(image.height));
   bool set = false;
   // The pixels before the box's first row and left of its first column are all 0.
-  uint64_t run = static_cast<uint64_t>(r.y) * static_cast<uint64_t>(mask.cols);
-  const auto outside = static_cast<uint64_t>(mask.cols - r.width);  // per row, right + left
+  uint64_t run = static_cast<uint64_t>(r.y) * static_cast<uint64_t>(image.width);
+  const auto outside = static_cast<uint64_t>(image.width - r.width);  // per row, right + left
   run += static_cast<uint64_t>(r.x);
   for (int v = r.y; v < r.y + r.height; ++v) {
-    const uint8_t* row = mask.ptr<uint8_t>(v);
-    for (int u = r.x; u < r.x + r.width; ++u) {
-      if ((row[u] != 0) != set) {
-        PutVarint(out, run);
-        set = !set;
-        run = 0;
-      }
-      ++run;
+    const uint8_t* p = box_mask.ptr<uint8_t>(v - origin.y) + (r.x - origin.x);
+    const uint8_t* const end = p + r.width;
+    while (true) {
+      const uint8_t* q = RunEnd(p, end, set);
+      run += static_cast<uint64_t>(q - p);
+      if (q == end) break;
+      PutVarint(out, run);
+      set = !set;
+      run = 0;
+      p = q;
     }
     if (v + 1 == r.y + r.height || outside == 0) continue;
     // Zeros to the next row's first box pixel: a run of set pixels ends here.

@@ -11,9 +11,10 @@ namespace tessera::detection {
 // alternating runs of 0 and non-0 pixels in row-major order, starting with a run of 0 (possibly
 // empty); pixels after the last run are 0.
 std::vector<uint8_t> EncodeRunLength(const cv::Mat& mask);  // CV_8UC1
-// The same encoding of a mask known to be 0 outside `box` ([x0, x1) x [y0, y1)): only the box's
-// pixels are read.
-std::vector<uint8_t> EncodeRunLength(const cv::Mat& mask, const cv::Rect& box);
+// The same encoding of a mask of `image` pixels that is 0 outside the box at `origin` whose
+// pixels `box_mask` holds (CV_8UC1; the box may reach beyond the image, that part is ignored).
+std::vector<uint8_t> EncodeRunLength(const cv::Mat& box_mask, const cv::Size& image,
+                                     const cv::Point& origin);
 
 // CV_8UC1 with 255 for set pixels. Throws std::invalid_argument for a truncated or inconsistent
 // encoding (runs beyond the image, a size of 0 or above 65535).

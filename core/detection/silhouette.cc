@@ -96,20 +96,36 @@ std::vector<Silhouette> GrowSilhouettes(const DepthGrid& grid,
 
 cv::Mat FullResolutionMask(const DepthGrid& grid, const Silhouette& silhouette,
                            const cv::Mat& depth, const SilhouetteOptions& options) {
-  cv::Mat mask(depth.size(), CV_8UC1, cv::Scalar(0));
+  const PixelBox& box = silhouette.box;
+  cv::Mat mask(box.Height(), box.Width(), CV_8UC1, cv::Scalar(0));
   const int step = grid.step;
+  // The grid pixels are in the order the region reached them: marked on a grid of the box first,
+  // then visited row by row, the image is read in order (docs/PERFORMANCE.md).
+  const int gu0 = box.x0 / step, gv0 = box.y0 / step;
+  const int gw = (box.x1 + step - 1) / step - gu0, gh = (box.y1 + step - 1) / step - gv0;
+  std::vector<uint8_t> member(static_cast<size_t>(gw) * static_cast<size_t>(gh), 0);
+  const auto w = static_cast<uint32_t>(grid.width);
   for (const uint32_t i : silhouette.pixels) {
-    const int gu = static_cast<int>(i % static_cast<uint32_t>(grid.width));
-    const int gv = static_cast<int>(i / static_cast<uint32_t>(grid.width));
-    // The block's pixels are a step apart on the image: along the ray their points differ from
-    // the grid point's by their depth, across it by a few millimetres.
-    const float centre = grid.range[i];
-    const auto limit = static_cast<float>(NeighbourLimit(options, grid.Range(i)));
-    for (int v = gv * step; v < std::min((gv + 1) * step, depth.rows); ++v) {
-      const float* row = depth.ptr<float>(v);
-      uint8_t* out = mask.ptr<uint8_t>(v);
-      for (int u = gu * step; u < std::min((gu + 1) * step, depth.cols); ++u)
-        out[u] = std::abs(row[u] - centre) < limit ? 255 : 0;  // NaN: false
+    const auto gu = static_cast<int>(i % w) - gu0, gv = static_cast<int>(i / w) - gv0;
+    member[static_cast<size_t>(gv) * static_cast<size_t>(gw) + static_cast<size_t>(gu)] = 1;
+  }
+  for (int gv = 0; gv < gh; ++gv) {
+    for (int gu = 0; gu < gw; ++gu) {
+      if (!member[static_cast<size_t>(gv) * static_cast<size_t>(gw) + static_cast<size_t>(gu)])
+        continue;
+      const size_t i = grid.Index(gu0 + gu, gv0 + gv);
+      // The block's pixels are a step apart on the image: along the ray their points differ
+      // from the grid point's by their depth, across it by a few millimetres.
+      const float centre = grid.range[i];
+      const auto limit = static_cast<float>(NeighbourLimit(options, grid.Range(i)));
+      const int u0 = (gu0 + gu) * step, u1 = std::min(u0 + step, depth.cols);
+      const int v0 = (gv0 + gv) * step, v1 = std::min(v0 + step, depth.rows);
+      for (int v = v0; v < v1; ++v) {
+        const float* row = depth.ptr<float>(v);
+        uint8_t* out = mask.ptr<uint8_t>(v - box.y0) - box.x0;
+        for (int u = u0; u < u1; ++u)
+          out[u] = std::abs(row[u] - centre) < limit ? 255 : 0;  // NaN: false
+      }
     }
   }
   return mask;

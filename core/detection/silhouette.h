@@ -48,8 +48,9 @@ std::vector<Silhouette> GrowSilhouettes(const DepthGrid& grid,
 
 // The silhouette on the full-resolution depth image: a pixel is the person's when the grid
 // pixel it falls into is and its depth lies within c1 of that grid pixel's (the same surface:
-// the block's pixels are on almost the same ray). CV_8UC1 of the depth's size, 255 = person.
-// depth: CV_32FC1 metres, as the grid's.
+// the block's pixels are on almost the same ray). CV_8UC1 of the silhouette's box (all of the
+// person's pixels lie in it; a frame-sized mask would cost a frame's memset per person),
+// 255 = person. depth: CV_32FC1 metres, as the grid's.
 cv::Mat FullResolutionMask(const DepthGrid& grid, const Silhouette& silhouette,
                            const cv::Mat& depth, const SilhouetteOptions& options);
 

@@ -42,14 +42,19 @@ TEST(RunLength, RoundTripsRandomMasks) {
     ASSERT_EQ(back.size(), mask.size());
     EXPECT_EQ(cv::countNonZero(back != mask), 0);
   }
-  // Encoding only a box around the set pixels gives the same bytes as the whole image.
+  // Encoding only a box around the set pixels gives the same bytes as the whole image, also when
+  // the box reaches beyond the image.
   cv::Mat sparse = cv::Mat::zeros(40, 50, CV_8UC1);
   sparse(cv::Rect(12, 7, 9, 20)).setTo(255);
   sparse.at<uint8_t>(8, 13) = 0;
-  EXPECT_EQ(EncodeRunLength(sparse, cv::Rect(10, 5, 20, 25)), EncodeRunLength(sparse));
-  EXPECT_EQ(
-      cv::countNonZero(DecodeRunLength(EncodeRunLength(sparse, cv::Rect(10, 5, 20, 25))) != sparse),
-      0);
+  const cv::Rect box(10, 5, 20, 25);
+  EXPECT_EQ(EncodeRunLength(sparse(box).clone(), sparse.size(), box.tl()), EncodeRunLength(sparse));
+  cv::Mat wide = cv::Mat::zeros(40, 50, CV_8UC1);  // box (5, 0)-(55, 40) over an image 50 wide
+  sparse(cv::Rect(5, 0, 45, 40)).copyTo(wide(cv::Rect(0, 0, 45, 40)));
+  EXPECT_EQ(EncodeRunLength(wide, sparse.size(), cv::Point(5, 0)), EncodeRunLength(sparse));
+  EXPECT_EQ(cv::countNonZero(DecodeRunLength(EncodeRunLength(sparse(box).clone(), sparse.size(),
+                                                             box.tl())) != sparse),
+            0);
   const cv::Mat empty = cv::Mat::zeros(480, 640, CV_8UC1);
   EXPECT_EQ(EncodeRunLength(empty).size(), 4u);  // just the size
 }
