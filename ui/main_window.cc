@@ -3,6 +3,7 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QMenuBar>
+#include <QMessageBox>
 #include <QSettings>
 #include <QStatusBar>
 
@@ -26,18 +27,70 @@ QString SummaryHtml(const ProjectDatabase& db) {
 
 }  // namespace
 
+// docs/studio.md lists the same.
+constexpr const char* kShortcuts =
+    "<table cellspacing='4'>"
+    "<tr><td><b>Y</b> / <b>N</b> / <b>U</b></td><td>vote yes / no / unsure on the current "
+    "attribute, then the next one is current (after the last, the next person's first)</td></tr>"
+    "<tr><td><b>Backspace</b></td><td>withdraw my vote on the current attribute</td></tr>"
+    "<tr><td><b>Up</b> / <b>Down</b></td><td>previous / next attribute</td></tr>"
+    "<tr><td><b>J</b>, <b>PgDown</b> / <b>K</b>, <b>PgUp</b></td><td>next / previous "
+    "person</td></tr>"
+    "<tr><td><b>Ctrl+Z</b> / <b>Ctrl+Shift+Z</b></td><td>undo / redo a vote</td></tr>"
+    "<tr><td><b>Ctrl+B</b></td><td>blind mode: hide the others' votes and the labels</td></tr>"
+    "<tr><td><b>Ctrl+1</b> / <b>Ctrl+2</b> / <b>Ctrl+3</b></td><td>project summary / Annotate / "
+    "recordings</td></tr>"
+    "<tr><td><b>Space</b>, <b>Left</b> / <b>Right</b></td><td>recordings: play or pause, one "
+    "frame back / on</td></tr>"
+    "<tr><td><b>Ctrl+N</b>, <b>Ctrl+O</b>, <b>Ctrl+W</b></td><td>new, open, close "
+    "project</td></tr></table>";
+
 MainWindow::MainWindow(QString annotator, QWidget* parent)
     : QMainWindow(parent),
       annotator_(std::move(annotator)),
+      undo_(new QUndoStack(this)),
       pages_(new QStackedWidget(this)),
       start_(new StartPage(pages_)),
-      summary_(new QLabel(pages_)) {
+      summary_(new QLabel(pages_)),
+      annotate_(new AnnotateView(session_, undo_, pages_)),
+      browser_(new RecordingBrowser(session_, pages_)),
+      blind_(new QAction("&Blind mode", this)) {
   auto* file = menuBar()->addMenu("&File");
   file->addAction("&New project…", QKeySequence::New, this, &MainWindow::ChooseAndCreate);
   file->addAction("&Open project…", QKeySequence::Open, this, &MainWindow::ChooseAndOpen);
   file->addAction("&Close project", QKeySequence::Close, this, &MainWindow::CloseProject);
   file->addSeparator();
   file->addAction("&Quit", QKeySequence::Quit, this, &QWidget::close);
+  auto* edit = menuBar()->addMenu("&Edit");
+  QAction* undo = undo_->createUndoAction(this, "&Undo");
+  undo->setShortcut(QKeySequence("Ctrl+Z"));
+  QAction* redo = undo_->createRedoAction(this, "&Redo");
+  redo->setShortcut(QKeySequence("Ctrl+Shift+Z"));
+  edit->addAction(undo);
+  edit->addAction(redo);
+  auto* view = menuBar()->addMenu("&View");
+  view->addAction("&Project summary", QKeySequence("Ctrl+1"), this, &MainWindow::ShowSummary);
+  view->addAction("&Annotate", QKeySequence("Ctrl+2"), this, &MainWindow::ShowAnnotate);
+  view->addAction("&Recordings", QKeySequence("Ctrl+3"), this, &MainWindow::ShowBrowser);
+  view->addSeparator();
+  blind_->setCheckable(true);
+  blind_->setShortcut(QKeySequence("Ctrl+B"));
+  blind_->setChecked(!annotator_.isEmpty());  // on by default for annotators
+  connect(blind_, &QAction::toggled, annotate_, &AnnotateView::SetBlind);
+  view->addAction(blind_);
+  menuBar()->addMenu("&Help")->addAction("&Keyboard shortcuts", QKeySequence::HelpContents, this,
+                                         &MainWindow::ShowShortcuts);
+  annotate_->SetBlind(blind_->isChecked());
+  annotate_->SetAnnotator(annotator_);
+  auto show = [this](const QString& text) { statusBar()->showMessage(text, 8000); };
+  connect(annotate_, &AnnotateView::message, this, show);
+  connect(browser_, &RecordingBrowser::message, this, show);
+  connect(annotate_, &AnnotateView::voted, this, [this] {
+    summary_->setText(SummaryHtml(session_.database()));
+    data_version_ = session_.database().DataVersion();  // our own commit: nothing to re-read
+  });
+  poll_.setInterval(kPollMs);
+  connect(&poll_, &QTimer::timeout, this, &MainWindow::PollProject);
   connect(start_, &StartPage::newRequested, this, &MainWindow::ChooseAndCreate);
   connect(start_, &StartPage::openRequested, this, &MainWindow::ChooseAndOpen);
   connect(start_, &StartPage::recentChosen, this, &MainWindow::OpenProject);
@@ -46,6 +99,8 @@ MainWindow::MainWindow(QString annotator, QWidget* parent)
   summary_->setMargin(12);
   pages_->addWidget(start_);
   pages_->addWidget(summary_);
+  pages_->addWidget(annotate_);
+  pages_->addWidget(browser_);
   setCentralWidget(pages_);
   start_->SetRecent(RecentProjects());
   CloseProject();
@@ -74,6 +129,8 @@ bool MainWindow::Opened(bool ok) {
 }
 
 void MainWindow::CloseProject() {
+  poll_.stop();
+  undo_->clear();  // its votes belong to the project closed
   session_.Close();
   setWindowTitle(session_.WindowTitle());
   pages_->setCurrentWidget(start_);
@@ -84,10 +141,62 @@ void MainWindow::CloseProject() {
 
 void MainWindow::ShowProject() {
   setWindowTitle(session_.WindowTitle());
+  undo_->clear();
   summary_->setText(SummaryHtml(session_.database()));
-  pages_->setCurrentWidget(summary_);
+  data_version_ = session_.database().DataVersion();
+  poll_.start();
   start_->ShowError({});
-  statusBar()->showMessage(annotator_.isEmpty() ? "" : "annotator " + annotator_);
+  // An annotator starts in Annotate on the queue's first person.
+  if (annotator_.isEmpty()) {
+    ShowSummary();
+  } else {
+    ShowAnnotate();
+  }
+}
+
+void MainWindow::ShowSummary() {
+  if (!session_.IsOpen()) return;
+  pages_->setCurrentWidget(summary_);
+  StatusLine();
+}
+
+void MainWindow::ShowAnnotate() {
+  if (!session_.IsOpen()) return;
+  pages_->setCurrentWidget(annotate_);
+  annotate_->Start();
+  StatusLine();
+}
+
+void MainWindow::ShowBrowser() {
+  if (!session_.IsOpen()) return;
+  pages_->setCurrentWidget(browser_);
+  browser_->Refresh();
+  browser_->timeline()->setFocus();
+  StatusLine();
+}
+
+void MainWindow::StatusLine() {
+  statusBar()->showMessage(annotator_.isEmpty()
+                               ? "no annotator: start with --annotator NAME to vote"
+                               : "annotator " + annotator_);
+}
+
+void MainWindow::PollProject() {
+  if (!session_.IsOpen()) return;
+  try {
+    const int64_t version = session_.database().DataVersion();
+    if (version == data_version_) return;
+    data_version_ = version;
+    summary_->setText(SummaryHtml(session_.database()));
+    annotate_->Refresh();
+    if (pages_->currentWidget() == browser_) browser_->Refresh();
+  } catch (const std::exception& e) {
+    statusBar()->showMessage(QString::fromUtf8(e.what()));  // busy: the next poll tries again
+  }
+}
+
+void MainWindow::ShowShortcuts() {
+  QMessageBox::information(this, "Keyboard shortcuts", kShortcuts);
 }
 
 void MainWindow::Remember(const QString& path) {

@@ -1,16 +1,23 @@
 #pragma once
 
+#include <QAction>
 #include <QLabel>
 #include <QMainWindow>
 #include <QStackedWidget>
+#include <QTimer>
+#include <QUndoStack>
 
+#include "ui/annotate_view.h"
 #include "ui/project_session.h"
+#include "ui/recording_browser.h"
 #include "ui/start_page.h"
 
 namespace tessera::ui {
 
 // Tessera Studio's main window (docs/studio.md). Without a project it shows the start page; with
-// one, the project's summary (the recording browser and the annotation views come next).
+// one, the project's summary, the Annotate view and the recording browser (Ctrl+1, 2, 3). It polls
+// the project's data_version and refreshes when another writer (a CLI job, another Studio) has
+// committed.
 class MainWindow : public QMainWindow {
   Q_OBJECT
 
@@ -27,6 +34,16 @@ class MainWindow : public QMainWindow {
   StartPage* startPage() const { return start_; }
   QString SummaryText() const { return summary_->text(); }
   const QString& annotator() const { return annotator_; }
+  AnnotateView* annotateView() const { return annotate_; }
+  RecordingBrowser* browser() const { return browser_; }
+  QUndoStack* undoStack() const { return undo_; }
+  QAction* blindAction() const { return blind_; }
+  void ShowSummary();
+  void ShowAnnotate();
+  void ShowBrowser();
+  // Refreshes the views when the project changed since the last look; what the poll timer runs.
+  void PollProject();
+  static constexpr int kPollMs = 500;
 
   static constexpr int kMaxRecent = 10;
   static QStringList RecentProjects();
@@ -37,12 +54,20 @@ class MainWindow : public QMainWindow {
   bool Opened(bool ok);
   void Remember(const QString& path);
   void ShowProject();
+  void ShowShortcuts();
+  void StatusLine();
 
   QString annotator_;
   ProjectSession session_;
+  QUndoStack* undo_;
   QStackedWidget* pages_;
   StartPage* start_;
   QLabel* summary_;
+  AnnotateView* annotate_;
+  RecordingBrowser* browser_;
+  QAction* blind_;
+  QTimer poll_;
+  int64_t data_version_ = -1;
 };
 
 }  // namespace tessera::ui

@@ -1,6 +1,7 @@
 # tessera_jobs: use cases shared by the CLI and the GUI; each takes options, a progress sink and a
 # stop token.
 add_library(tessera_jobs
+  annotation.cc
   check_frames.cc
   classify_job.cc
   dataset_info_job.cc

@@ -9,13 +9,22 @@
 namespace tessera {
 namespace {
 
-std::vector<ViewAnnotation> Annotations(const std::vector<DetectionRow>& detections) {
+// Boxes in one colour, as `render-frame` has always drawn them; the browser colours them by track
+// and draws the hands.
+std::vector<ViewAnnotation> Annotations(const std::vector<DetectionRow>& detections,
+                                        bool browser = false) {
   std::vector<ViewAnnotation> out;
   for (const auto& d : detections) {
     ViewAnnotation a;
     a.label = d.person_code.empty() ? d.track : d.person_code;
     a.box = d.observation.box;
     a.centroid_world = d.observation.centroid_world;
+    if (browser) {
+      a.colour = TrackColour(d.track.empty() ? d.person_code : d.track);
+      for (const Hand& h : d.observation.hands)
+        if (h.pixel)
+          a.hands.emplace_back(static_cast<int>(h.pixel->x()), static_cast<int>(h.pixel->y()));
+    }
     out.push_back(std::move(a));
   }
   return out;
@@ -86,6 +95,23 @@ void RunRenderFrame(const RenderFrameOptions& options) {
     image = FrameViewImage(rec, row, annotations, options);
   }
   WriteAtomically(options.out, [&](const std::filesystem::path& temp) { WriteImage(temp, image); });
+}
+
+FramePictures DrawFrame(const ProjectDatabase& db, const RecordingRow& recording,
+                        const FrameRow& frame) {
+  FramePictures out;
+  out.detections = db.Detections(frame.id);
+  if (recording.frames_are_crops) {
+    out.rgb = CropView(recording, frame);
+    return out;
+  }
+  const auto annotations = Annotations(out.detections, true);
+  FrameEntry entry = frame.entry;
+  entry.mask.clear();
+  const Frame decoded = LoadFrame(recording.Source(), entry);
+  if (!decoded.rgb.empty()) out.rgb = RgbView(decoded.rgb, annotations);
+  out.depth = DepthView(decoded.depth, annotations);
+  return out;
 }
 
 }  // namespace tessera

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "core/render/frame_views.h"
+#include "io/db/project_database.h"
 
 namespace tessera {
 
@@ -25,5 +26,16 @@ struct RenderFrameOptions {
 // Draws one frame of a recording (RGB, colour-mapped depth, or the world-frame cloud from above)
 // with its ground-truth detections, and writes it to `out` atomically.
 void RunRenderFrame(const RenderFrameOptions& options);
+
+// A frame as the Studio's recording browser shows it (docs/studio.md): the RGB image and the
+// colour-mapped depth with the frame's detections, each box labelled with its person (or else its
+// track) in its track's colour, hands as rings. A recording of pre-segmented crops gives the crop's
+// cloud seen from the sensor's side as `rgb`, and no depth.
+struct FramePictures {
+  cv::Mat rgb, depth;  // CV_8UC3, R, G, B; empty when the recording has no such image
+  std::vector<DetectionRow> detections;
+};
+FramePictures DrawFrame(const ProjectDatabase& db, const RecordingRow& recording,
+                        const FrameRow& frame);
 
 }  // namespace tessera

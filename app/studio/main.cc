@@ -1,6 +1,7 @@
 // tessera-studio [PROJECT] [--annotator NAME] (docs/studio.md).
 #include <QApplication>
 #include <QCommandLineParser>
+#include <cstdio>
 #include <memory>
 #include <string_view>
 
@@ -35,10 +36,23 @@ int main(int argc, char** argv) {
   parser.addPositionalArgument("PROJECT", "the project file to open (e.g. lab.db)", "[PROJECT]");
   const QCommandLineOption annotator("annotator", "the annotator whose votes you cast", "NAME");
   parser.addOption(annotator);
+  const QCommandLineOption view(
+      "view", "the view to open the project in: summary, annotate or recordings", "VIEW");
+  parser.addOption(view);
   parser.process(*app);
+  const QStringList views{"summary", "annotate", "recordings"};
+  if (parser.isSet(view) && !views.contains(parser.value(view))) {
+    std::fprintf(stderr, "--view: '%s' is not summary, annotate or recordings\n",
+                 qPrintable(parser.value(view)));
+    return 1;
+  }
   tessera::ui::MainWindow window(parser.value(annotator));
-  if (!parser.positionalArguments().isEmpty())
-    window.OpenProject(parser.positionalArguments().front());
+  if (!parser.positionalArguments().isEmpty() &&
+      window.OpenProject(parser.positionalArguments().front())) {
+    if (parser.value(view) == "summary") window.ShowSummary();
+    if (parser.value(view) == "annotate") window.ShowAnnotate();
+    if (parser.value(view) == "recordings") window.ShowBrowser();
+  }
   window.show();
   return QCoreApplication::exec();
 }

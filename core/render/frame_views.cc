@@ -21,11 +21,13 @@ void DrawLabel(cv::Mat& image, const std::string& text, cv::Point at, const cv::
 
 void DrawBoxes(cv::Mat& image, const std::vector<ViewAnnotation>& annotations) {
   for (const auto& a : annotations) {
+    const cv::Scalar colour = a.colour.value_or(kBoxColour);
+    for (const cv::Point& hand : a.hands) cv::circle(image, hand, 7, colour, 2, cv::LINE_AA);
     if (!a.box || a.box->IsEmpty()) continue;
     // Half-open bounds: the last pixel inside is x1 - 1.
     cv::rectangle(image, cv::Point(a.box->x0, a.box->y0), cv::Point(a.box->x1 - 1, a.box->y1 - 1),
-                  kBoxColour, 2);
-    DrawLabel(image, a.label, cv::Point(a.box->x0, a.box->y0 - 3), kBoxColour);
+                  colour, 2);
+    DrawLabel(image, a.label, cv::Point(a.box->x0, a.box->y0 - 3), colour);
   }
 }
 
@@ -36,6 +38,16 @@ cv::Vec3b HeightColour(float z, double max_height) {
 }
 
 }  // namespace
+
+cv::Scalar TrackColour(const std::string& key) {
+  // Bright and apart from each other on RGB images and on the depth colour map alike.
+  static const cv::Scalar kPalette[] = {{255, 230, 0},   {0, 220, 255}, {255, 80, 200},
+                                        {120, 255, 80},  {255, 140, 0}, {170, 120, 255},
+                                        {255, 255, 255}, {0, 255, 170}};
+  uint32_t hash = 2166136261u;  // FNV-1a: stable across runs, unlike std::hash
+  for (const char c : key) hash = (hash ^ static_cast<uint8_t>(c)) * 16777619u;
+  return kPalette[hash % std::size(kPalette)];
+}
 
 cv::Mat RgbView(const cv::Mat& rgb, const std::vector<ViewAnnotation>& annotations) {
   cv::Mat view = rgb.clone();

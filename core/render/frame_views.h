@@ -13,12 +13,19 @@ namespace tessera {
 // Images for looking at a frame (`tessera render-frame`, reports). All returned images are CV_8UC3
 // in R, G, B order.
 
-// A labelled box to draw: the detection's pixel box and its person code.
+// A labelled box to draw: the detection's pixel box and its person code, in `colour` (R, G, B;
+// yellow when unset), with its hands' pixels drawn as rings.
 struct ViewAnnotation {
   std::string label;
   std::optional<PixelBox> box;
   std::optional<Eigen::Vector3d> centroid_world;
+  std::optional<cv::Scalar> colour;
+  std::vector<cv::Point> hands;
 };
+
+// A colour of a small palette for `key` (a track's name), the same for the same key in every
+// frame, so a track keeps its colour as the frames go by.
+cv::Scalar TrackColour(const std::string& key);
 
 // The RGB image with the annotations' boxes drawn.
 cv::Mat RgbView(const cv::Mat& rgb, const std::vector<ViewAnnotation>& annotations);

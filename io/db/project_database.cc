@@ -229,6 +229,8 @@ void ProjectDatabase::Write(const std::function<void()>& body) {
   if (snapshot_ != nullptr) sqlite::ConnectionCloser()(std::exchange(snapshot_, nullptr));
 }
 
+int64_t ProjectDatabase::DataVersion() const { return sqlite::IntPragma(db_, "data_version"); }
+
 ProjectSummary ProjectDatabase::Summary() const {
   sqlite::Statement counts(reader(), R"sql(
     SELECT (SELECT count(*) FROM recordings), (SELECT count(*) FROM frames),

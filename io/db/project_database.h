@@ -337,6 +337,9 @@ class ProjectDatabase {
   // Removes an experiment and its predictions; false when there was none.
   bool RemoveExperiment(int64_t experiment_id);
   ProjectSummary Summary() const;
+  // SQLite's `PRAGMA data_version`: it changes when another connection (a CLI job, another
+  // Studio) has committed to the file since this one last looked, so a view can poll it.
+  int64_t DataVersion() const;
 
   // The raw connection, for the database's own tests and migrations only. For a kRead handle of
   // an older schema it is the migrated in-memory copy.

@@ -1,9 +1,17 @@
-add_executable(tessera_ui_test main_window_test.cc)
-set_target_properties(tessera_ui_test PROPERTIES AUTOMOC ON)
-target_link_libraries(tessera_ui_test PRIVATE tessera_ui Qt6::Test)
-tessera_target_warnings(tessera_ui_test)
-add_test(NAME ui.MainWindow COMMAND tessera_ui_test)
-set_tests_properties(ui.MainWindow PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+# Qt Test programs on the offscreen platform.
+function(tessera_add_qt_test name target source)
+  add_executable(${target} ${source})
+  set_target_properties(${target} PROPERTIES AUTOMOC ON)
+  target_link_libraries(${target} PRIVATE tessera_ui Qt6::Test)
+  tessera_target_warnings(${target})
+  add_test(NAME ${name} COMMAND ${target})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+endfunction()
+tessera_add_qt_test(ui.MainWindow tessera_ui_test main_window_test.cc)
+tessera_add_qt_test(ui.Annotate tessera_annotate_test annotate_test.cc)
+target_compile_definitions(tessera_annotate_test PRIVATE TESSERA_CLI="$<TARGET_FILE:tessera>")
+add_dependencies(tessera_annotate_test tessera)
+tessera_add_qt_test(ui.RecordingBrowser tessera_browser_test browser_test.cc)
 
 # Under a real X server: the Studio's 3D view needs OpenGL, which the offscreen platform lacks.
 find_program(XVFB_RUN xvfb-run REQUIRED)

@@ -1,0 +1,177 @@
+#include "ui/recording_browser.h"
+
+#include <QHBoxLayout>
+#include <QKeyEvent>
+#include <QSplitter>
+#include <QVBoxLayout>
+#include <algorithm>
+
+#include "app/jobs/render_frame_job.h"
+#include "core/util/error.h"
+
+namespace tessera::ui {
+namespace {
+
+// The recording's frame interval in milliseconds: the median step of its timestamps, 33 (30
+// frames a second) when they do not tell.
+int FrameIntervalMs(const std::vector<FrameRow>& frames) {
+  std::vector<double> steps;
+  for (size_t i = 1; i < frames.size(); ++i)
+    steps.push_back(frames[i].entry.timestamp - frames[i - 1].entry.timestamp);
+  if (steps.empty()) return 33;
+  std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2),
+                   steps.end());
+  const double step = steps[steps.size() / 2];
+  return step > 0.001 && step < 10.0 ? static_cast<int>(1000.0 * step + 0.5) : 33;
+}
+
+}  // namespace
+
+RecordingBrowser::RecordingBrowser(const ProjectSession& session, QWidget* parent)
+    : QWidget(parent),
+      session_(session),
+      list_(new QListWidget(this)),
+      rgb_(new ImageView("no colour image", this)),
+      depth_(new ImageView("no depth image", this)),
+      timeline_(new QSlider(Qt::Horizontal, this)),
+      where_(new QLabel(this)) {
+  timeline_->setPageStep(10);
+  timeline_->installEventFilter(this);
+  list_->installEventFilter(this);
+  auto* views = new QHBoxLayout;
+  views->addWidget(rgb_);
+  views->addWidget(depth_);
+  auto* right = new QWidget(this);
+  auto* right_layout = new QVBoxLayout(right);
+  right_layout->setContentsMargins(0, 0, 0, 0);
+  right_layout->addLayout(views, 1);
+  right_layout->addWidget(timeline_);
+  right_layout->addWidget(where_);
+  auto* split = new QSplitter(this);
+  split->addWidget(list_);
+  split->addWidget(right);
+  split->setStretchFactor(1, 4);
+  auto* layout = new QHBoxLayout(this);
+  layout->addWidget(split);
+  connect(list_, &QListWidget::currentRowChanged, this, [this](int row) {
+    if (row >= 0) ShowRecording(list_->item(row)->data(Qt::UserRole).toLongLong());
+  });
+  connect(timeline_, &QSlider::valueChanged, this, &RecordingBrowser::ShowFrame);
+  connect(&timer_, &QTimer::timeout, this, [this] {
+    if (position() + 1 >= frameCount()) {
+      timer_.stop();
+      return;
+    }
+    Step(1);
+  });
+}
+
+void RecordingBrowser::Refresh() {
+  if (!session_.IsOpen()) return;
+  const int64_t chosen = recording_.id;
+  const int at = position();
+  {
+    const QSignalBlocker quiet(list_);
+    list_->clear();
+    for (const RecordingRow& r : session_.database().Recordings()) {
+      auto* item = new QListWidgetItem(QString("%1 · %2  (%3 frames)")
+                                           .arg(r.id)
+                                           .arg(QString::fromStdString(r.name))
+                                           .arg(static_cast<qlonglong>(r.frame_count)),
+                                       list_);
+      item->setData(Qt::UserRole, QVariant::fromValue<qlonglong>(r.id));
+      if (r.id == chosen) list_->setCurrentItem(item);
+    }
+  }
+  if (list_->count() == 0) return;
+  if (list_->currentRow() < 0) {
+    list_->setCurrentRow(0);  // shows it
+    return;
+  }
+  ShowRecording(chosen);
+  ShowFrame(std::min(at, frameCount() - 1));
+}
+
+void RecordingBrowser::ShowRecording(int64_t recording_id) {
+  timer_.stop();
+  try {
+    recording_ = session_.database().Recording(recording_id);
+    FrameFilter filter;
+    filter.recording_id = recording_id;
+    frames_ = session_.database().Frames(filter);
+  } catch (const std::exception& e) {
+    error_ = QString::fromUtf8(e.what());
+    emit message(error_);
+    return;
+  }
+  timer_.setInterval(FrameIntervalMs(frames_));
+  const QSignalBlocker quiet(timeline_);
+  timeline_->setRange(0, std::max(0, frameCount() - 1));
+  timeline_->setValue(0);
+  ShowFrame(0);
+}
+
+void RecordingBrowser::ShowFrame(int position) {
+  if (frames_.empty() || position < 0 || position >= frameCount()) return;
+  if (timeline_->value() != position) {
+    const QSignalBlocker quiet(timeline_);
+    timeline_->setValue(position);
+  }
+  const FrameRow& frame = frames_[static_cast<size_t>(position)];
+  try {
+    const FramePictures pictures = DrawFrame(session_.database(), recording_, frame);
+    rgb_->SetImage(ToQImage(pictures.rgb));
+    depth_->SetImage(ToQImage(pictures.depth));
+    error_.clear();
+    where_->setText(QString("frame %1 · %2 of %3 · t = %4 s · %5 detections")
+                        .arg(frame.entry.index)
+                        .arg(position + 1)
+                        .arg(frameCount())
+                        .arg(frame.entry.timestamp, 0, 'f', 3)
+                        .arg(pictures.detections.size()));
+  } catch (const std::exception& e) {
+    // A frame whose files moved away: the CLI's line, and the browser stays usable.
+    const auto* input = dynamic_cast<const InputError*>(&e);
+    error_ = input ? QString::fromStdString(ErrorLine(input->where(), input->what()))
+                   : QString::fromUtf8(e.what());
+    rgb_->SetImage({});
+    depth_->SetImage({});
+    where_->setText(error_);
+    emit message(error_);
+  }
+}
+
+void RecordingBrowser::Step(int frames) {
+  ShowFrame(std::clamp(position() + frames, 0, std::max(0, frameCount() - 1)));
+}
+
+void RecordingBrowser::TogglePlay() {
+  if (timer_.isActive()) {
+    timer_.stop();
+  } else if (frameCount() > 1) {
+    if (position() + 1 >= frameCount()) ShowFrame(0);  // from the start again
+    timer_.start();
+  }
+}
+
+bool RecordingBrowser::eventFilter(QObject* watched, QEvent* event) {
+  if (event->type() != QEvent::KeyPress) return QWidget::eventFilter(watched, event);
+  const auto* key = static_cast<QKeyEvent*>(event);
+  if (key->modifiers() != Qt::NoModifier && key->modifiers() != Qt::KeypadModifier)
+    return QWidget::eventFilter(watched, event);
+  switch (key->key()) {
+    case Qt::Key_Space:
+      TogglePlay();
+      return true;
+    case Qt::Key_Left:
+      Step(-1);
+      return true;
+    case Qt::Key_Right:
+      Step(1);
+      return true;
+    default:
+      return QWidget::eventFilter(watched, event);
+  }
+}
+
+}  // namespace tessera::ui

@@ -1,0 +1,61 @@
+#pragma once
+
+#include <QLabel>
+#include <QListWidget>
+#include <QSlider>
+#include <QTimer>
+#include <QWidget>
+#include <vector>
+
+#include "ui/image_view.h"
+#include "ui/project_session.h"
+
+namespace tessera::ui {
+
+// The recording browser (docs/studio.md): the project's recordings, a timeline over the chosen
+// one's frames with play / pause (Space) and frame steps (Left / Right), and the frame's RGB and
+// depth side by side with boxes labelled by person, a colour per track, and hands. The pictures
+// are DrawFrame's (app/jobs/render_frame_job.h).
+class RecordingBrowser : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit RecordingBrowser(const ProjectSession& session, QWidget* parent = nullptr);
+
+  // Re-reads the recordings, keeping the chosen one and its frame where they still exist.
+  void Refresh();
+  void ShowRecording(int64_t recording_id);
+  void ShowFrame(int position);  // position on the timeline, 0-based
+  void Step(int frames);
+  void TogglePlay();
+
+  bool playing() const { return timer_.isActive(); }
+  int position() const { return timeline_->value(); }
+  int frameCount() const { return static_cast<int>(frames_.size()); }
+  int64_t recordingId() const { return recording_.id; }
+  QListWidget* recordings() const { return list_; }
+  QSlider* timeline() const { return timeline_; }
+  const QImage& rgbImage() const { return rgb_->image(); }
+  const QImage& depthImage() const { return depth_->image(); }
+  const QString& lastError() const { return error_; }
+
+ signals:
+  void message(const QString& text);
+
+ protected:
+  bool eventFilter(QObject* watched, QEvent* event) override;
+
+ private:
+  const ProjectSession& session_;
+  QListWidget* list_;
+  ImageView* rgb_;
+  ImageView* depth_;
+  QSlider* timeline_;
+  QLabel* where_;
+  QTimer timer_;
+  RecordingRow recording_;
+  std::vector<FrameRow> frames_;
+  QString error_;
+};
+
+}  // namespace tessera::ui
