@@ -24,3 +24,6 @@ add_dependencies(tessera tessera_git_commit)
 target_include_directories(tessera PRIVATE ${CMAKE_SOURCE_DIR} ${TESSERA_GENERATED_DIR})
 target_link_libraries(tessera PRIVATE tessera_jobs CLI11::CLI11 nlohmann_json::nlohmann_json)
 tessera_target_warnings(tessera)
+
+include(GNUInstallDirs)
+install(TARGETS tessera RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -20,3 +20,8 @@ set_target_properties(tessera_gl_view_test PROPERTIES AUTOMOC ON)
 target_link_libraries(tessera_gl_view_test PRIVATE Qt6::OpenGLWidgets Qt6::Test)
 tessera_target_warnings(tessera_gl_view_test)
 add_test(NAME ui.OpenGLUnderXvfb COMMAND ${XVFB_RUN} -a $<TARGET_FILE:tessera_gl_view_test>)
+
+# The install tree (cmake --install), into a scratch prefix under the build tree.
+add_test(NAME install.Layout
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/install_test)
