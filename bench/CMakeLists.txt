@@ -59,3 +59,13 @@ target_link_libraries(tessera_detect_bench PRIVATE tessera_jobs benchmark::bench
 target_include_directories(tessera_detect_bench PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_definitions(tessera_detect_bench PRIVATE TESSERA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 tessera_target_warnings(tessera_detect_bench)
+
+# The Studio's speed targets (issue 14): open to first paint, a frame step in the recording
+# browser, the next person in Annotate. Run: build/release/bench/tessera_studio_bench
+if(TESSERA_BUILD_STUDIO)
+  add_executable(tessera_studio_bench studio_bench.cc)
+  target_link_libraries(tessera_studio_bench PRIVATE tessera_ui benchmark::benchmark)
+  target_include_directories(tessera_studio_bench PRIVATE ${CMAKE_SOURCE_DIR})
+  target_compile_definitions(tessera_studio_bench PRIVATE TESSERA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  tessera_target_warnings(tessera_studio_bench)
+endif()

@@ -61,9 +61,8 @@ cv::Mat CropOfFrame(const ProjectDatabase& db, const RecordingRow& recording, co
   for (const DetectionRow& d : db.Detections(frame.id))
     if (d.person_code == person && d.observation.box) box = d.observation.box;
   if (!box) return {};
-  FrameEntry entry = frame.entry;
-  entry.mask.clear();
-  const cv::Mat rgb = LoadFrame(recording.Source(), entry).rgb;
+  const cv::Mat rgb = frame.entry.rgb.empty() ? LoadFrame(recording.Source(), frame.entry).rgb
+                                              : LoadRgb(recording.Source(), frame.entry);
   const cv::Rect r =
       cv::Rect(box->x0, box->y0, box->Width(), box->Height()) & cv::Rect(0, 0, rgb.cols, rgb.rows);
   return rgb.empty() || r.area() == 0 ? cv::Mat() : rgb(r).clone();

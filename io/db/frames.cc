@@ -87,9 +87,10 @@ FrameQuery BuildFrameQuery(const FrameFilter& filter) {
     query.Where("f.frame_index <= " + query.Parameter(static_cast<int64_t>(*filter.last_index)));
   }
   if (filter.person_code) {
+    // From the person's detections (index detections_by_person), not a test of every frame.
     query.Where(
-        "EXISTS (SELECT 1 FROM detections d JOIN persons p ON p.id = d.person_id "
-        "WHERE d.frame_id = f.id AND p.code = " +
+        "f.id IN (SELECT d.frame_id FROM detections d JOIN persons p ON p.id = d.person_id "
+        "WHERE p.code = " +
         query.Parameter(*filter.person_code) + ")");
   }
   if (filter.with_persons_only)

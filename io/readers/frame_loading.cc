@@ -209,6 +209,11 @@ void CheckFrameFiles(const FrameSource& source, const FrameEntry& entry) {
   }
 }
 
+cv::Mat LoadRgb(const FrameSource& source, const FrameEntry& entry) {
+  if (entry.rgb.empty()) return {};
+  return DecodeRgb(source.root / entry.rgb);
+}
+
 Frame LoadFrame(const FrameSource& source, const FrameEntry& entry) {
   if (source.frames_are_crops) {
     throw std::invalid_argument("LoadFrame: the recording holds person crops, not frames");

@@ -137,4 +137,9 @@ void CheckFrameFiles(const FrameSource& source, const FrameEntry& entry);
 // stored only as an organized PCD gets its depth from the cloud's z. Not for crop recordings.
 Frame LoadFrame(const FrameSource& source, const FrameEntry& entry);
 
+// The frame's colour image alone (R, G, B), for views that show no depth (the Studio's gallery):
+// half of LoadFrame's decoding. Empty when the frame has no colour image of its own (a PCD
+// frame's colours are in its cloud: use LoadFrame).
+cv::Mat LoadRgb(const FrameSource& source, const FrameEntry& entry);
+
 }  // namespace tessera
