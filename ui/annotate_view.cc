@@ -150,6 +150,17 @@ void AnnotateView::FillRecordings() {
 
 void AnnotateView::Refresh() {
   if (!session_.IsOpen()) return;
+  try {
+    Reload();
+  } catch (const std::exception& e) {
+    // Another writer merged the person away, or the file is busy: the reason in the status bar,
+    // and the view as it was (the next poll or key tries again).
+    error_ = ErrorLineOf(e);
+    emit message(error_);
+  }
+}
+
+void AnnotateView::Reload() {
   const QString person = currentPerson();
   const int attribute = std::max(0, currentAttribute());
   FillRecordings();
@@ -163,9 +174,16 @@ void AnnotateView::Refresh() {
   // The person stays current while they exist, even when a vote took them out of the filter.
   int row = queue_model_.RowOf(person.toStdString());
   if (row < 0 && !person.isEmpty()) {
-    votes_model_.Set(PersonVotes(db, person.toStdString(), annotator_.toStdString()));
-    panel_->selectRow(attribute);
-    return;
+    try {
+      votes_model_.Set(PersonVotes(db, person.toStdString(), annotator_.toStdString()));
+      panel_->selectRow(attribute);
+      return;
+    } catch (const InputError&) {
+      // Merged or renamed by another writer: on to the queue's first person.
+      emit message(person + " is no longer in the project");
+      ShowPerson(0, 0);
+      return;
+    }
   }
   ShowPerson(row < 0 ? 0 : row, attribute);
 }
@@ -193,7 +211,14 @@ void AnnotateView::ShowPerson(int row, int attribute) {
     queue_view_->setCurrentIndex(queue_model_.index(row));
   }
   person_label_->setText(QString::fromStdString(person));
-  votes_model_.Set(PersonVotes(session_.database(), person, annotator_.toStdString()));
+  try {
+    votes_model_.Set(PersonVotes(session_.database(), person, annotator_.toStdString()));
+  } catch (const std::exception& e) {
+    error_ = ErrorLineOf(e);
+    emit message(error_);
+    votes_model_.Set({});
+    return;
+  }
   panel_->selectRow(std::clamp(attribute, 0, std::max(0, votes_model_.rowCount() - 1)));
   if (person != gallery_person_) LoadGallery();
 }

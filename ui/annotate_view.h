@@ -57,6 +57,7 @@ class AnnotateView : public QWidget {
   bool eventFilter(QObject* watched, QEvent* event) override;
 
  private:
+  void Reload();  // Refresh's work; throws what the project throws
   void ShowPerson(int row, int attribute);
   void LoadGallery();
   void FillRecordings();

@@ -164,6 +164,25 @@ class AnnotateTest : public QObject {
     QVERIFY(window.SummaryText().contains("votes"));
   }
 
+  // Another writer renames the shown person: the view moves on to the queue's first, nothing
+  // fails.
+  void aPersonRenamedAwayMovesTheViewOn() {
+    QVERIFY(persons_.size() >= 2);
+    tessera::ui::MainWindow window("alice");
+    QVERIFY(window.OpenProject(QString::fromStdString(project_.string())));
+    auto* view = window.annotateView();
+    QCOMPARE(view->currentPerson().toStdString(), persons_[0]);
+    try {
+      tessera::ProjectDatabase::Open(project_, tessera::ProjectDatabase::Access::kWrite)
+          .RenamePerson(persons_[0], "zz_renamed");  // sorts last
+    } catch (const std::exception& e) {
+      QFAIL(e.what());
+    }
+    window.PollProject();
+    QCOMPARE(view->currentPerson().toStdString(), persons_[1]);
+    QVERIFY(view->Vote(VoteValue::kNo));
+  }
+
   // The Studio votes on every attribute of every person while `tessera vote` casts bob's votes
   // in a loop: every vote of both is in the project afterwards.
   void theStudioAndATesseraVoteLoopLoseNoVote() {
