@@ -5,10 +5,8 @@
 #include <set>
 
 #include "app/jobs/labels_job.h"
-#include "core/geometry/backprojection.h"
-#include "core/render/frame_views.h"
+#include "app/jobs/render_frame_job.h"
 #include "core/util/error.h"
-#include "io/pcl/pcd_file.h"
 #include "io/readers/recording.h"
 
 namespace tessera {
@@ -47,16 +45,10 @@ std::vector<size_t> Spread(size_t n, size_t count) {
 }
 
 // The person's view in one frame: the RGB frame cut to their box, or a pre-segmented crop's cloud
-// seen from the sensor's side (it sits at the origin of the crop frame, so it is moved forward).
-// Empty when the frame has no box of them or no colour image.
+// seen from the sensor's side. Empty when the frame has no box of them or no colour image.
 cv::Mat CropOfFrame(const ProjectDatabase& db, const RecordingRow& recording, const FrameRow& frame,
                     const std::string& person) {
-  if (recording.frames_are_crops) {
-    Eigen::Matrix4d shift = Eigen::Matrix4d::Identity();
-    shift(0, 3) = 1.0;
-    const PointCloud cloud = Transform(ReadPcd(recording.root / frame.entry.cloud), shift);
-    return BirdsEyeView(cloud, {}, FitBirdsEye(cloud));
-  }
+  if (recording.frames_are_crops) return CropView(recording, frame);
   std::optional<PixelBox> box;
   for (const DetectionRow& d : db.Detections(frame.id))
     if (d.person_code == person && d.observation.box) box = d.observation.box;

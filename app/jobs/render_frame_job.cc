@@ -30,15 +30,6 @@ std::vector<ViewAnnotation> Annotations(const std::vector<DetectionRow>& detecti
   return out;
 }
 
-// A pre-segmented crop sits in the crop frame (median x/y at the origin), so it is moved forward
-// to be seen from the sensor's side.
-cv::Mat CropView(const RecordingRow& rec, const FrameRow& row) {
-  Eigen::Matrix4d shift = Eigen::Matrix4d::Identity();
-  shift(0, 3) = 1.0;
-  const PointCloud cloud = Transform(ReadPcd(rec.root / row.entry.cloud), shift);
-  return BirdsEyeView(cloud, {}, FitBirdsEye(cloud));
-}
-
 cv::Mat FrameViewImage(const RecordingRow& rec, const FrameRow& row,
                        const std::vector<ViewAnnotation>& annotations,
                        const RenderFrameOptions& options) {
@@ -63,6 +54,15 @@ cv::Mat FrameViewImage(const RecordingRow& rec, const FrameRow& row,
 }
 
 }  // namespace
+
+// A pre-segmented crop sits in the crop frame (median x/y at the origin), so it is moved forward
+// to be seen from the sensor's side.
+cv::Mat CropView(const RecordingRow& rec, const FrameRow& row) {
+  Eigen::Matrix4d shift = Eigen::Matrix4d::Identity();
+  shift(0, 3) = 1.0;
+  const PointCloud cloud = Transform(ReadPcd(rec.root / row.entry.cloud), shift);
+  return BirdsEyeView(cloud, {}, FitBirdsEye(cloud));
+}
 
 FrameView ParseFrameView(const std::string& name) {
   if (name == "rgb") return FrameView::kRgb;

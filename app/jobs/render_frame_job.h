@@ -27,6 +27,9 @@ struct RenderFrameOptions {
 // with its ground-truth detections, and writes it to `out` atomically.
 void RunRenderFrame(const RenderFrameOptions& options);
 
+// A pre-segmented crop's cloud (SRL) drawn from the sensor's side.
+cv::Mat CropView(const RecordingRow& recording, const FrameRow& frame);
+
 // A frame as the Studio's recording browser shows it (docs/studio.md): the RGB image and the
 // colour-mapped depth with the frame's detections, each box labelled with its person (or else its
 // track) in its track's colour, hands as rings. A recording of pre-segmented crops gives the crop's
