@@ -31,10 +31,16 @@ RecordingBrowser::RecordingBrowser(const ProjectSession& session, QWidget* paren
     : QWidget(parent),
       session_(session),
       list_(new QListWidget(this)),
+      sources_(new QComboBox(this)),
       rgb_(new ImageView("no colour image", this)),
       depth_(new ImageView("no depth image", this)),
       timeline_(new QSlider(Qt::Horizontal, this)),
       where_(new QLabel(this)) {
+  sources_->addItem("All detections");
+  sources_->addItem("Ground truth only", static_cast<int>(DetectionSource::kGroundTruth));
+  sources_->addItem("Detector only", static_cast<int>(DetectionSource::kDetector));
+  sources_->addItem("Manual only", static_cast<int>(DetectionSource::kManual));
+  sources_->setFocusPolicy(Qt::NoFocus);  // the arrow keys stay the timeline's
   timeline_->setPageStep(10);
   timeline_->installEventFilter(this);
   list_->installEventFilter(this);
@@ -47,8 +53,13 @@ RecordingBrowser::RecordingBrowser(const ProjectSession& session, QWidget* paren
   right_layout->addLayout(views, 1);
   right_layout->addWidget(timeline_);
   right_layout->addWidget(where_);
+  auto* left = new QWidget(this);
+  auto* left_layout = new QVBoxLayout(left);
+  left_layout->setContentsMargins(0, 0, 0, 0);
+  left_layout->addWidget(sources_);
+  left_layout->addWidget(list_);
   auto* split = new QSplitter(this);
-  split->addWidget(list_);
+  split->addWidget(left);
   split->addWidget(right);
   split->setStretchFactor(1, 4);
   auto* layout = new QHBoxLayout(this);
@@ -57,6 +68,7 @@ RecordingBrowser::RecordingBrowser(const ProjectSession& session, QWidget* paren
     if (row >= 0) ShowRecording(list_->item(row)->data(Qt::UserRole).toLongLong());
   });
   connect(timeline_, &QSlider::valueChanged, this, &RecordingBrowser::ShowFrame);
+  connect(sources_, &QComboBox::currentIndexChanged, this, [this] { ShowFrame(position()); });
   connect(&timer_, &QTimer::timeout, this, [this] {
     if (position() + 1 >= frameCount()) {
       timer_.stop();
@@ -119,7 +131,10 @@ void RecordingBrowser::ShowFrame(int position) {
   }
   const FrameRow& frame = frames_[static_cast<size_t>(position)];
   try {
-    const FramePictures pictures = DrawFrame(session_.database(), recording_, frame);
+    std::optional<DetectionSource> source;
+    if (sources_->currentData().isValid())
+      source = static_cast<DetectionSource>(sources_->currentData().toInt());
+    const FramePictures pictures = DrawFrame(session_.database(), recording_, frame, source);
     rgb_->SetImage(ToQImage(pictures.rgb));
     depth_->SetImage(ToQImage(pictures.depth));
     error_.clear();

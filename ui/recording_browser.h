@@ -1,5 +1,6 @@
 #pragma once
 
+#include <QComboBox>
 #include <QLabel>
 #include <QListWidget>
 #include <QSlider>
@@ -35,6 +36,8 @@ class RecordingBrowser : public QWidget {
   int64_t recordingId() const { return recording_.id; }
   QListWidget* recordings() const { return list_; }
   QSlider* timeline() const { return timeline_; }
+  // All detections, or those of one source: ground truth, the detector's, manual.
+  QComboBox* sources() const { return sources_; }
   const QImage& rgbImage() const { return rgb_->image(); }
   const QImage& depthImage() const { return depth_->image(); }
   const QString& lastError() const { return error_; }
@@ -48,6 +51,7 @@ class RecordingBrowser : public QWidget {
  private:
   const ProjectSession& session_;
   QListWidget* list_;
+  QComboBox* sources_;
   ImageView* rgb_;
   ImageView* depth_;
   QSlider* timeline_;

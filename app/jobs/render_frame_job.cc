@@ -98,9 +98,10 @@ void RunRenderFrame(const RenderFrameOptions& options) {
 }
 
 FramePictures DrawFrame(const ProjectDatabase& db, const RecordingRow& recording,
-                        const FrameRow& frame) {
+                        const FrameRow& frame, std::optional<DetectionSource> source) {
   FramePictures out;
-  out.detections = db.Detections(frame.id);
+  for (DetectionRow& d : db.Detections(frame.id))
+    if (!source || d.source == *source) out.detections.push_back(std::move(d));
   if (recording.frames_are_crops) {
     out.rgb = CropView(recording, frame);
     return out;

@@ -33,12 +33,14 @@ cv::Mat CropView(const RecordingRow& recording, const FrameRow& frame);
 // A frame as the Studio's recording browser shows it (docs/studio.md): the RGB image and the
 // colour-mapped depth with the frame's detections, each box labelled with its person (or else its
 // track) in its track's colour, hands as rings. A recording of pre-segmented crops gives the crop's
-// cloud seen from the sensor's side as `rgb`, and no depth.
+// cloud seen from the sensor's side as `rgb`, and no depth. With `source`, only the detections
+// of that source (ground truth, the detector's, manual) are drawn and listed.
 struct FramePictures {
   cv::Mat rgb, depth;  // CV_8UC3, R, G, B; empty when the recording has no such image
   std::vector<DetectionRow> detections;
 };
 FramePictures DrawFrame(const ProjectDatabase& db, const RecordingRow& recording,
-                        const FrameRow& frame);
+                        const FrameRow& frame,
+                        std::optional<DetectionSource> source = std::nullopt);
 
 }  // namespace tessera

@@ -85,6 +85,24 @@ class BrowserTest : public QObject {
     QCOMPARE(static_cast<double>(edge[0]), colour[0]);
     QCOMPARE(static_cast<double>(edge[1]), colour[1]);
     QCOMPARE(static_cast<double>(edge[2]), colour[2]);
+    // The fixture's detections are ground truth: none of the detector's.
+    QVERIFY(tessera::DrawFrame(db, recording, frame, tessera::DetectionSource::kDetector)
+                .detections.empty());
+    QCOMPARE(tessera::DrawFrame(db, recording, frame, tessera::DetectionSource::kGroundTruth)
+                 .detections.size(),
+             pictures.detections.size());
+  }
+
+  void theSourceChoiceFiltersTheBoxes() {
+    tessera::ui::MainWindow window;
+    QVERIFY(window.OpenProject(QString::fromStdString(project_.string())));
+    window.ShowBrowser();
+    auto* browser = window.browser();
+    const QImage all = browser->rgbImage();
+    browser->sources()->setCurrentIndex(2);  // only the detector's: none here
+    QVERIFY(browser->rgbImage() != all);
+    browser->sources()->setCurrentIndex(1);  // only ground truth: all of the fixture's
+    QCOMPARE(browser->rgbImage(), all);
   }
 
  private:
