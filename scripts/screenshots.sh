@@ -13,7 +13,7 @@ command -v xvfb-run >/dev/null && command -v import >/dev/null ||
   { echo "screenshots need xvfb-run and ImageMagick's import" >&2; exit 2; }
 shot() {  # shot NAME ARGS...: the screen after the Studio has opened with ARGS
   name=$1; shift
-  xvfb-run -a -s "-screen 0 1000x680x24" sh -c '
+  xvfb-run -a -s "-screen 0 1280x760x24" sh -c '
     "$0" "$@" & pid=$!
     sleep 4
     import -window root "'"$root/docs/images/$name"'.png"
@@ -23,3 +23,4 @@ shot() {  # shot NAME ARGS...: the screen after the Studio has opened with ARGS
 shot studio_annotate "$demo/demo.db" --annotator carol --view annotate
 shot studio_recordings "$demo/detect.db" --view recordings
 shot studio_summary "$demo/demo.db" --view summary
+shot studio_review "$demo/demo.db" --annotator curator --view review

@@ -9,6 +9,7 @@
 
 #include "app/jobs/votes_job.h"
 #include "core/util/error.h"
+#include "ui/error_text.h"
 #include "ui/image_view.h"
 
 namespace tessera::ui {
@@ -16,12 +17,6 @@ namespace {
 
 constexpr int kGalleryCrops = 6;
 constexpr int kTile = 150;  // gallery icon height, pixels
-
-QString ErrorLineOf(const std::exception& e) {
-  if (const auto* input = dynamic_cast<const InputError*>(&e))
-    return QString::fromStdString(ErrorLine(input->where(), input->what()));
-  return QString::fromUtf8(e.what());
-}
 
 // A vote already cast; undo casts the vote before it (none: withdraws), redo casts it again. Each
 // is one CastVote, so every step is its own transaction and kept in the vote's history.
@@ -75,6 +70,7 @@ AnnotateView::AnnotateView(const ProjectSession& session, QUndoStack* undo, QWid
       queue_view_(new QListView(this)),
       person_label_(new QLabel(this)),
       gallery_(new QListWidget(this)),
+      crop_(new CloudPanel(this)),
       votes_model_(this),
       panel_(new QTableView(this)) {
   filter_->addItems({"All persons", "Not yet voted by me", "In conflict"});
@@ -92,6 +88,8 @@ AnnotateView::AnnotateView(const ProjectSession& session, QUndoStack* undo, QWid
   panel_->verticalHeader()->hide();
   panel_->installEventFilter(this);
   queue_view_->installEventFilter(this);
+  // The votes' keys work with the 3D view in focus.
+  if (crop_->view() != nullptr) crop_->view()->installEventFilter(this);
   person_label_->setTextFormat(Qt::PlainText);
   QFont big = person_label_->font();
   big.setPointSizeF(big.pointSizeF() * 1.4);
@@ -108,7 +106,12 @@ AnnotateView::AnnotateView(const ProjectSession& session, QUndoStack* undo, QWid
   auto* right_layout = new QVBoxLayout(right);
   right_layout->setContentsMargins(0, 0, 0, 0);
   right_layout->addWidget(person_label_);
-  right_layout->addWidget(gallery_, 3);
+  auto* looks = new QSplitter(this);
+  looks->addWidget(gallery_);
+  looks->addWidget(crop_);
+  looks->setStretchFactor(0, 3);
+  looks->setStretchFactor(1, 2);
+  right_layout->addWidget(looks, 3);
   right_layout->addWidget(panel_, 2);
   auto* split = new QSplitter(this);
   split->addWidget(left);
@@ -124,6 +127,7 @@ AnnotateView::AnnotateView(const ProjectSession& session, QUndoStack* undo, QWid
             if (now.isValid() && now.data(Qt::UserRole).toString() != currentPerson())
               ShowPerson(now.row(), 0);
           });
+  connect(gallery_, &QListWidget::currentRowChanged, this, &AnnotateView::ShowCrop);
 }
 
 void AnnotateView::SetAnnotator(const QString& annotator) {
@@ -203,6 +207,7 @@ void AnnotateView::ShowPerson(int row, int attribute) {
     votes_model_.Set({});
     gallery_->clear();
     gallery_person_.clear();
+    crop_->SetFrame(std::nullopt, {}, true, "no person");
     return;
   }
   const std::string person = queue_model_.entries()[static_cast<size_t>(row)].person;
@@ -224,6 +229,7 @@ void AnnotateView::ShowPerson(int row, int attribute) {
 }
 
 void AnnotateView::LoadGallery() {
+  const QSignalBlocker quiet(gallery_);
   gallery_->clear();
   gallery_person_ = currentPerson().toStdString();
   if (gallery_person_.empty()) return;
@@ -234,10 +240,29 @@ void AnnotateView::LoadGallery() {
                                .scaled(kTile, kTile, Qt::KeepAspectRatio, Qt::SmoothTransformation);
       auto* item = new QListWidgetItem(
           QIcon(tile), QString("rec %1 · frame %2").arg(crop.recording_id).arg(crop.frame_index));
+      item->setData(Qt::UserRole, QVariant::fromValue<qlonglong>(crop.recording_id));
+      item->setData(Qt::UserRole + 1, QVariant::fromValue<qlonglong>(crop.frame_index));
       gallery_->addItem(item);
     }
   } catch (const std::exception& e) {
     emit message(ErrorLineOf(e));  // a recording moved away: the votes still work
+  }
+  gallery_->setCurrentRow(0);
+  ShowCrop(gallery_->currentRow());
+}
+
+void AnnotateView::ShowCrop(int gallery_item) {
+  const QListWidgetItem* item = gallery_->item(gallery_item);
+  if (item == nullptr) {
+    crop_->SetFrame(std::nullopt, {}, true, "no crop of this person");
+    return;
+  }
+  try {
+    const auto cloud = PersonCropCloud(session_.database(), item->data(Qt::UserRole).toLongLong(),
+                                       item->data(Qt::UserRole + 1).toLongLong(), gallery_person_);
+    crop_->SetFrame(cloud, {}, true, "this frame's recording has no sensor pose: no cloud");
+  } catch (const std::exception& e) {
+    crop_->SetFrame(std::nullopt, {}, true, ErrorLineOf(e));
   }
 }
 

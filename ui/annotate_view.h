@@ -9,6 +9,7 @@
 #include <QWidget>
 
 #include "ui/annotation_models.h"
+#include "ui/cloud_panel.h"
 #include "ui/project_session.h"
 
 namespace tessera::ui {
@@ -44,6 +45,8 @@ class AnnotateView : public QWidget {
   QTableView* panel() const { return panel_; }
   QListView* queue() const { return queue_view_; }
   QListWidget* gallery() const { return gallery_; }
+  // The 3D view of one crop of the current person: the gallery's chosen one, the first at first.
+  CloudPanel* crop() const { return crop_; }
   QComboBox* filter() const { return filter_; }
   QComboBox* recording() const { return recording_; }
   const PersonQueueModel& queueModel() const { return queue_model_; }
@@ -60,6 +63,7 @@ class AnnotateView : public QWidget {
   void Reload();  // Refresh's work; throws what the project throws
   void ShowPerson(int row, int attribute);
   void LoadGallery();
+  void ShowCrop(int gallery_item);
   void FillRecordings();
 
   const ProjectSession& session_;
@@ -72,6 +76,7 @@ class AnnotateView : public QWidget {
   QListView* queue_view_;
   QLabel* person_label_;
   QListWidget* gallery_;
+  CloudPanel* crop_;
   AttributeVotesModel votes_model_;
   QTableView* panel_;
   std::string gallery_person_;  // whose crops the gallery holds

@@ -1,7 +1,6 @@
 #include "ui/annotation_models.h"
 
 namespace tessera::ui {
-namespace {
 
 QString LabelText(int label) {
   switch (label) {
@@ -15,8 +14,6 @@ QString LabelText(int label) {
       return "too few votes";
   }
 }
-
-}  // namespace
 
 QString VoteText(const std::optional<VoteValue>& value) {
   return value ? QString(ToString(*value)) : QString("—");

@@ -56,6 +56,8 @@ class AttributeVotesModel : public QAbstractTableModel {
   bool blind_ = true;
 };
 
+// A label code's words: "yes", "no", "tie", "too few votes".
+QString LabelText(int label);
 // "yes", "no", "unsure", or "—" for no vote.
 QString VoteText(const std::optional<VoteValue>& value);
 

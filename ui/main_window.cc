@@ -7,6 +7,10 @@
 #include <QSettings>
 #include <QStatusBar>
 
+#include "app/jobs/evaluate_job.h"
+#include "app/jobs/export_job.h"
+#include "app/jobs/train_job.h"
+
 namespace tessera::ui {
 namespace {
 
@@ -38,10 +42,18 @@ constexpr const char* kShortcuts =
     "person</td></tr>"
     "<tr><td><b>Ctrl+Z</b> / <b>Ctrl+Shift+Z</b></td><td>undo / redo a vote</td></tr>"
     "<tr><td><b>Ctrl+B</b></td><td>blind mode: hide the others' votes and the labels</td></tr>"
-    "<tr><td><b>Ctrl+1</b> / <b>Ctrl+2</b> / <b>Ctrl+3</b></td><td>project summary / Annotate / "
-    "recordings</td></tr>"
+    "<tr><td><b>Ctrl+1</b> / <b>Ctrl+2</b> / <b>Ctrl+3</b> / <b>Ctrl+4</b></td><td>project "
+    "summary / Annotate / recordings / Review</td></tr>"
     "<tr><td><b>Space</b>, <b>Left</b> / <b>Right</b></td><td>recordings: play or pause, one "
     "frame back / on</td></tr>"
+    "<tr><td>mouse, <b>+</b> / <b>-</b>, <b>[</b> / <b>]</b>, <b>C</b>, <b>G</b>, "
+    "<b>Home</b></td><td>3D view: drag to orbit (right or Shift: pan), zoom, point size, "
+    "colouring, floor grid, fitted view</td></tr>"
+    "<tr><td><b>Y</b> / <b>N</b>, <b>Backspace</b>, <b>J</b> / <b>K</b></td><td>Review, "
+    "conflicts: decide yes / no, withdraw, next / previous</td></tr>"
+    "<tr><td><b>A</b> / <b>R</b>, <b>Backspace</b>, <b>P</b>, <b>M</b>, <b>S</b>, "
+    "<b>F2</b></td><td>Review, tracks: accept / reject, clear, assign to a person, merge, split, "
+    "rename</td></tr>"
     "<tr><td><b>Ctrl+N</b>, <b>Ctrl+O</b>, <b>Ctrl+W</b></td><td>new, open, close "
     "project</td></tr></table>";
 
@@ -54,6 +66,7 @@ MainWindow::MainWindow(QString annotator, QWidget* parent)
       summary_(new QLabel(pages_)),
       annotate_(new AnnotateView(session_, undo_, pages_)),
       browser_(new RecordingBrowser(session_, pages_)),
+      review_(new ReviewView(session_, pages_)),
       blind_(new QAction("&Blind mode", this)) {
   auto* file = menuBar()->addMenu("&File");
   file->addAction("&New project…", QKeySequence::New, this, &MainWindow::ChooseAndCreate);
@@ -72,6 +85,15 @@ MainWindow::MainWindow(QString annotator, QWidget* parent)
   view->addAction("&Project summary", QKeySequence("Ctrl+1"), this, &MainWindow::ShowSummary);
   view->addAction("&Annotate", QKeySequence("Ctrl+2"), this, &MainWindow::ShowAnnotate);
   view->addAction("&Recordings", QKeySequence("Ctrl+3"), this, &MainWindow::ShowBrowser);
+  view->addAction("Re&view", QKeySequence("Ctrl+4"), this, &MainWindow::ShowReview);
+  auto* jobs = menuBar()->addMenu("&Jobs");
+  jobs->addAction("&Export…", QKeySequence("Ctrl+E"), this, [this] {
+    if (session_.IsOpen()) OpenJob(MakeExportJob(session_.database().path()));
+  });
+  jobs->addAction("&Train…", this, [this] { OpenJob(MakeTrainJob()); });
+  jobs->addAction("E&valuate…", this, [this] {
+    if (session_.IsOpen()) OpenJob(MakeEvaluateJob(session_.database().path()));
+  });
   view->addSeparator();
   blind_->setCheckable(true);
   blind_->setShortcut(QKeySequence("Ctrl+B"));
@@ -85,6 +107,13 @@ MainWindow::MainWindow(QString annotator, QWidget* parent)
   auto show = [this](const QString& text) { statusBar()->showMessage(text, 8000); };
   connect(annotate_, &AnnotateView::message, this, show);
   connect(browser_, &RecordingBrowser::message, this, show);
+  connect(review_, &ReviewView::message, this, show);
+  review_->SetReviewer(annotator_);
+  connect(review_, &ReviewView::changed, this, [this] {
+    summary_->setText(SummaryHtml(session_.database()));
+    annotate_->Refresh();
+    data_version_ = session_.database().DataVersion();  // our own commit: nothing to re-read
+  });
   connect(annotate_, &AnnotateView::voted, this, [this] {
     summary_->setText(SummaryHtml(session_.database()));
     data_version_ = session_.database().DataVersion();  // our own commit: nothing to re-read
@@ -101,10 +130,11 @@ MainWindow::MainWindow(QString annotator, QWidget* parent)
   pages_->addWidget(summary_);
   pages_->addWidget(annotate_);
   pages_->addWidget(browser_);
+  pages_->addWidget(review_);
   setCentralWidget(pages_);
   start_->SetRecent(RecentProjects());
   CloseProject();
-  resize(900, 600);
+  resize(1280, 760);
 }
 
 QStringList MainWindow::RecentProjects() { return QSettings().value(kRecentKey).toStringList(); }
@@ -175,6 +205,22 @@ void MainWindow::ShowBrowser() {
   StatusLine();
 }
 
+void MainWindow::ShowReview() {
+  if (!session_.IsOpen()) return;
+  pages_->setCurrentWidget(review_);
+  review_->Refresh();
+  review_->conflictTable()->setFocus();
+  StatusLine();
+}
+
+JobDialog* MainWindow::OpenJob(JobRun job) {
+  auto* dialog = new JobDialog(std::move(job), this);
+  dialog->setAttribute(Qt::WA_DeleteOnClose);
+  connect(dialog, &JobDialog::finished, this, [this] { PollProject(); });
+  dialog->show();
+  return dialog;
+}
+
 void MainWindow::StatusLine() {
   statusBar()->showMessage(annotator_.isEmpty()
                                ? "no annotator: start with --annotator NAME to vote"
@@ -190,6 +236,7 @@ void MainWindow::PollProject() {
     summary_->setText(SummaryHtml(session_.database()));
     annotate_->Refresh();
     if (pages_->currentWidget() == browser_) browser_->Refresh();
+    if (pages_->currentWidget() == review_) review_->Refresh();
   } catch (const std::exception& e) {
     statusBar()->showMessage(QString::fromUtf8(e.what()));  // busy: the next poll tries again
   }

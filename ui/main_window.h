@@ -7,15 +7,19 @@
 #include <QTimer>
 #include <QUndoStack>
 
+#include "app/jobs/job_options.h"
 #include "ui/annotate_view.h"
+#include "ui/job_dialog.h"
 #include "ui/project_session.h"
 #include "ui/recording_browser.h"
+#include "ui/review_view.h"
 #include "ui/start_page.h"
 
 namespace tessera::ui {
 
 // Tessera Studio's main window (docs/studio.md). Without a project it shows the start page; with
-// one, the project's summary, the Annotate view and the recording browser (Ctrl+1, 2, 3). It polls
+// one, the project's summary, the Annotate view, the recording browser and the curator's Review
+// (Ctrl+1, 2, 3, 4). It polls
 // the project's data_version and refreshes when another writer (a CLI job, another Studio) has
 // committed.
 class MainWindow : public QMainWindow {
@@ -36,11 +40,15 @@ class MainWindow : public QMainWindow {
   const QString& annotator() const { return annotator_; }
   AnnotateView* annotateView() const { return annotate_; }
   RecordingBrowser* browser() const { return browser_; }
+  ReviewView* reviewView() const { return review_; }
   QUndoStack* undoStack() const { return undo_; }
   QAction* blindAction() const { return blind_; }
   void ShowSummary();
   void ShowAnnotate();
   void ShowBrowser();
+  void ShowReview();
+  // Opens a job's dialog over the open project (Jobs menu); it is deleted when closed.
+  JobDialog* OpenJob(JobRun job);
   // Refreshes the views when the project changed since the last look; what the poll timer runs.
   void PollProject();
   static constexpr int kPollMs = 500;
@@ -65,6 +73,7 @@ class MainWindow : public QMainWindow {
   QLabel* summary_;
   AnnotateView* annotate_;
   RecordingBrowser* browser_;
+  ReviewView* review_;
   QAction* blind_;
   QTimer poll_;
   int64_t data_version_ = -1;

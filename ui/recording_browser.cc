@@ -7,7 +7,7 @@
 #include <algorithm>
 
 #include "app/jobs/render_frame_job.h"
-#include "core/util/error.h"
+#include "ui/error_text.h"
 
 namespace tessera::ui {
 namespace {
@@ -34,6 +34,7 @@ RecordingBrowser::RecordingBrowser(const ProjectSession& session, QWidget* paren
       sources_(new QComboBox(this)),
       rgb_(new ImageView("no colour image", this)),
       depth_(new ImageView("no depth image", this)),
+      cloud_(new CloudPanel(this)),
       timeline_(new QSlider(Qt::Horizontal, this)),
       where_(new QLabel(this)) {
   sources_->addItem("All detections");
@@ -44,13 +45,20 @@ RecordingBrowser::RecordingBrowser(const ProjectSession& session, QWidget* paren
   timeline_->setPageStep(10);
   timeline_->installEventFilter(this);
   list_->installEventFilter(this);
-  auto* views = new QHBoxLayout;
-  views->addWidget(rgb_);
-  views->addWidget(depth_);
+  if (cloud_->view() != nullptr) cloud_->view()->installEventFilter(this);
+  // RGB over depth, the 3D view beside them, as wide as the two pictures.
+  auto* pictures = new QSplitter(Qt::Vertical, this);
+  pictures->addWidget(rgb_);
+  pictures->addWidget(depth_);
+  auto* views = new QSplitter(this);
+  views->addWidget(pictures);
+  views->addWidget(cloud_);
+  views->setStretchFactor(0, 1);
+  views->setStretchFactor(1, 1);
   auto* right = new QWidget(this);
   auto* right_layout = new QVBoxLayout(right);
   right_layout->setContentsMargins(0, 0, 0, 0);
-  right_layout->addLayout(views, 1);
+  right_layout->addWidget(views, 1);
   right_layout->addWidget(timeline_);
   right_layout->addWidget(where_);
   auto* left = new QWidget(this);
@@ -117,6 +125,7 @@ void RecordingBrowser::ShowRecording(int64_t recording_id) {
     return;
   }
   timer_.setInterval(FrameIntervalMs(frames_));
+  fit_camera_ = true;
   const QSignalBlocker quiet(timeline_);
   timeline_->setRange(0, std::max(0, frameCount() - 1));
   timeline_->setValue(0);
@@ -131,12 +140,16 @@ void RecordingBrowser::ShowFrame(int position) {
   }
   const FrameRow& frame = frames_[static_cast<size_t>(position)];
   try {
-    std::optional<DetectionSource> source;
+    DrawFrameOptions options;
+    options.with_cloud = true;
     if (sources_->currentData().isValid())
-      source = static_cast<DetectionSource>(sources_->currentData().toInt());
-    const FramePictures pictures = DrawFrame(session_.database(), recording_, frame, source);
+      options.source = static_cast<DetectionSource>(sources_->currentData().toInt());
+    const FramePictures pictures = DrawFrame(session_.database(), recording_, frame, options);
     rgb_->SetImage(ToQImage(pictures.rgb));
     depth_->SetImage(ToQImage(pictures.depth));
+    cloud_->SetFrame(pictures.cloud, pictures.detections, fit_camera_,
+                     QString("recording %1 has no sensor pose: no 3D view").arg(recording_.id));
+    fit_camera_ = false;
     error_.clear();
     where_->setText(QString("frame %1 · %2 of %3 · t = %4 s · %5 detections")
                         .arg(frame.entry.index)
@@ -146,11 +159,10 @@ void RecordingBrowser::ShowFrame(int position) {
                         .arg(pictures.detections.size()));
   } catch (const std::exception& e) {
     // A frame whose files moved away: the CLI's line, and the browser stays usable.
-    const auto* input = dynamic_cast<const InputError*>(&e);
-    error_ = input ? QString::fromStdString(ErrorLine(input->where(), input->what()))
-                   : QString::fromUtf8(e.what());
+    error_ = ErrorLineOf(e);
     rgb_->SetImage({});
     depth_->SetImage({});
+    cloud_->SetFrame(std::nullopt, {}, false, error_);
     where_->setText(error_);
     emit message(error_);
   }

@@ -8,6 +8,7 @@
 #include <QWidget>
 #include <vector>
 
+#include "ui/cloud_panel.h"
 #include "ui/image_view.h"
 #include "ui/project_session.h"
 
@@ -15,8 +16,8 @@ namespace tessera::ui {
 
 // The recording browser (docs/studio.md): the project's recordings, a timeline over the chosen
 // one's frames with play / pause (Space) and frame steps (Left / Right), and the frame's RGB and
-// depth side by side with boxes labelled by person, a colour per track, and hands. The pictures
-// are DrawFrame's (app/jobs/render_frame_job.h).
+// depth side by side with boxes labelled by person, a colour per track, and hands, and the 3D view
+// of the frame's cloud. The pictures and the cloud are DrawFrame's (app/jobs/render_frame_job.h).
 class RecordingBrowser : public QWidget {
   Q_OBJECT
 
@@ -40,6 +41,7 @@ class RecordingBrowser : public QWidget {
   QComboBox* sources() const { return sources_; }
   const QImage& rgbImage() const { return rgb_->image(); }
   const QImage& depthImage() const { return depth_->image(); }
+  CloudPanel* cloud() const { return cloud_; }
   const QString& lastError() const { return error_; }
 
  signals:
@@ -54,12 +56,14 @@ class RecordingBrowser : public QWidget {
   QComboBox* sources_;
   ImageView* rgb_;
   ImageView* depth_;
+  CloudPanel* cloud_;
   QSlider* timeline_;
   QLabel* where_;
   QTimer timer_;
   RecordingRow recording_;
   std::vector<FrameRow> frames_;
   QString error_;
+  bool fit_camera_ = true;  // the next frame shown is a new recording's
 };
 
 }  // namespace tessera::ui

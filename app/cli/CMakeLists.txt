@@ -9,6 +9,8 @@ add_executable(tessera
   command_synth.cc
   command_votes.cc
   command_persons.cc
+  command_tracks.cc
+  job_options_cli.cc
   command_labels.cc
   command_export.cc
   command_features.cc

@@ -3,39 +3,13 @@
 #include <iostream>
 
 #include "app/cli/commands.h"
+#include "app/cli/job_options_cli.h"
 #include "app/jobs/dataset_info_job.h"
 #include "app/jobs/export_job.h"
 #include "core/util/error.h"
 
 namespace tessera::cli {
 namespace {
-
-DetectionSource ParseSource(const std::string& name) {
-  for (DetectionSource s :
-       {DetectionSource::kGroundTruth, DetectionSource::kManual, DetectionSource::kDetector}) {
-    if (name == ToString(s)) return s;
-  }
-  throw InputError("--source", "'" + name + "' is not ground_truth, manual or detector");
-}
-
-// "KIND=N" sets the step of one sequence kind, a bare "N" the default.
-void ParseStep(const std::string& text, ExportOptions& options) {
-  const size_t equals = text.find('=');
-  const std::string number = equals == std::string::npos ? text : text.substr(equals + 1);
-  int step = 0;
-  try {
-    size_t used = 0;
-    step = std::stoi(number, &used);
-    if (used != number.size()) throw std::invalid_argument(number);
-  } catch (const std::logic_error&) {
-    throw InputError("--frame-step", "'" + text + "' is not N or KIND=N");
-  }
-  if (equals == std::string::npos) {
-    options.default_step = step;
-  } else {
-    options.frame_steps[text.substr(0, equals)] = step;
-  }
-}
 
 nlohmann::json ResultJson(const ExportResult& r) {
   return {{"out", r.out.string()},
@@ -48,25 +22,14 @@ nlohmann::json ResultJson(const ExportResult& r) {
            {{"empty", r.skipped_empty},
             {"unassigned", r.plan.skipped_unassigned},
             {"nearer_than_min_distance", r.plan.skipped_near},
-            {"other_source", r.plan.skipped_source}}},
+            {"other_source", r.plan.skipped_source},
+            {"rejected", r.plan.skipped_rejected}}},
           {"warnings", r.plan.warnings}};
 }
 
 void PrintResult(const ExportResult& r) {
   for (const std::string& w : r.plan.warnings) std::cerr << "tessera: warning: " << w << "\n";
-  std::printf("wrote %s: %lld samples of %lld persons, %lld points, from %lld frames\n",
-              r.out.c_str(), static_cast<long long>(r.samples), static_cast<long long>(r.persons),
-              static_cast<long long>(r.points), static_cast<long long>(r.frames));
-  const int64_t left_out =
-      r.skipped_empty + r.plan.skipped_unassigned + r.plan.skipped_near + r.plan.skipped_source;
-  if (left_out > 0) {
-    std::printf(
-        "left out %lld detections: %lld without points, %lld of no person, %lld nearer than "
-        "--min-distance, %lld of another source\n",
-        static_cast<long long>(left_out), static_cast<long long>(r.skipped_empty),
-        static_cast<long long>(r.plan.skipped_unassigned),
-        static_cast<long long>(r.plan.skipped_near), static_cast<long long>(r.plan.skipped_source));
-  }
+  for (const std::string& line : ExportSummary(r)) std::cout << line << "\n";
 }
 
 }  // namespace
@@ -76,54 +39,17 @@ void RegisterExport(CLI::App& app, Context& context) {
       "export", "export person crops with labels as an HDF5 dataset (or the SRL layout)");
   AddProjectOptions(*cmd, context);
   struct Args {
-    std::string out, layout = "hdf5";
-    std::vector<std::string> sources, steps;
     ExportOptions options;
+    JobOptions described;
+    std::unique_ptr<CliJobOptions> cli;
   };
   auto args = std::make_shared<Args>();
-  ExportOptions& o = args->options;
-  cmd->add_option("OUT", args->out, "the .h5 file to write (a new folder for --layout srl)")
-      ->required();
-  cmd->add_option("--layout", args->layout, "hdf5 (default) or srl")
-      ->check(CLI::IsMember({"hdf5", "srl"}));
-  cmd->add_option(
-         "--source", args->sources,
-         "detection sources, repeated or comma-separated: ground_truth (default), manual, detector")
-      ->delimiter(',')
-      ->allow_extra_args(false);
-  cmd->add_option("--recording", o.recordings,
-                  "recording ids, repeated or comma-separated (default: all)")
-      ->delimiter(',')
-      ->allow_extra_args(false);
-  cmd->add_option("--sequence-kind", o.sequence_kinds, "sequence kinds, e.g. srl_2 home")
-      ->delimiter(',')
-      ->allow_extra_args(false);
-  cmd->add_option("--sequence", o.sequences, "SRL sequence numbers 1-4")
-      ->delimiter(',')
-      ->allow_extra_args(false);
-  cmd->add_option("--frame-step", args->steps,
-                  "every N-th frame: N for all, KIND=N per sequence kind (default 1)")
-      ->delimiter(',')
-      ->allow_extra_args(false);
-  cmd->add_option("--min-distance", o.min_distance, "leave out detections nearer (metres)");
-  cmd->add_option("--attribute", o.attributes, "attributes to label (default: all)")
-      ->delimiter(',')
-      ->allow_extra_args(false);
-  cmd->add_option("--min-votes", o.min_votes, "yes/no votes a label needs (default 2)");
-  cmd->add_flag("--blur-faces", o.blur_faces, "blur the head region of RGB crops and colours");
-  cmd->add_flag("--force", o.force, "replace an existing file once the new one is complete");
-  cmd->add_option("--threads", o.threads, "frames decoded at once (default: one per core)");
-  cmd->add_option("--gzip", o.gzip_level, "gzip level 0-9 (default 1)");
+  DescribeExportOptions(args->options, args->described);
+  args->cli = std::make_unique<CliJobOptions>(*cmd, args->described);
   cmd->callback([&context, args] {
+    args->cli->Apply();
     ExportOptions options = args->options;
     options.project = context.ProjectPath();
-    options.out = args->out;
-    options.layout = args->layout == "srl" ? ExportLayout::kSrl : ExportLayout::kHdf5;
-    if (!args->sources.empty()) {
-      options.sources.clear();
-      for (const std::string& s : args->sources) options.sources.push_back(ParseSource(s));
-    }
-    for (const std::string& s : args->steps) ParseStep(s, options);
     const ExportResult result = [&] {
       TerminalProgress progress(context);
       return RunExport(options, progress, context.stop.get_token());
@@ -186,9 +112,11 @@ void PrintCounts(const std::string& name, const PointCountSummary& c) {
 void PrintSummary(const DatasetSummary& s, bool all_persons) {
   std::printf("dataset %s (schema %d, %s)\n  from %s\n", s.file.c_str(), s.schema_version,
               s.tool_version.c_str(), s.source_project.c_str());
-  std::printf("  %lld samples of %lld persons (%lld subjects), %lld cut out by masks (instance or detector silhouette)\n",
-              static_cast<long long>(s.samples), static_cast<long long>(s.persons),
-              static_cast<long long>(s.subjects), static_cast<long long>(s.from_mask));
+  std::printf(
+      "  %lld samples of %lld persons (%lld subjects), %lld cut out by masks (instance or detector "
+      "silhouette)\n",
+      static_cast<long long>(s.samples), static_cast<long long>(s.persons),
+      static_cast<long long>(s.subjects), static_cast<long long>(s.from_mask));
   std::printf("\n  %-16s %27s   %27s\n", "labels", "samples: yes   no  few  tie",
               "persons: yes   no  few  tie");
   for (const std::string& a : s.attributes) {

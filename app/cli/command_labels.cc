@@ -8,6 +8,7 @@
 
 #include "app/cli/commands.h"
 #include "app/jobs/labels_job.h"
+#include "app/jobs/review_job.h"
 #include "core/labels/label_rule.h"
 #include "core/util/error.h"
 #include "io/db/project_database.h"
@@ -276,8 +277,8 @@ void RegisterLabels(CLI::App& app, Context& context) {
     cmd->add_option("--note", a->note, "why, kept with the decision");
     cmd->callback([&context, a] {
       const std::optional<int> value = ParseDecision(a->value);
-      auto db = ProjectDatabase::Open(context.ProjectPath(), ProjectDatabase::Access::kWrite);
-      const bool changed = db.Adjudicate(a->person, a->attribute, value, a->adjudicator, a->note);
+      const bool changed = AdjudicateLabel(context.ProjectPath(), a->person, a->attribute, value,
+                                           a->adjudicator, a->note);
       if (context.quiet) return;
       if (value) {
         std::cout << a->person << " " << a->attribute << ": " << a->value << " (adjudicated by "

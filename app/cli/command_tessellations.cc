@@ -11,66 +11,18 @@
 #include <vector>
 
 #include "app/cli/commands.h"
+#include "app/jobs/box_options.h"
 #include "core/tessellation/tessellation.h"
 #include "core/util/error.h"
 
 namespace tessera::cli {
-namespace {
-
 using nlohmann::json;
-
-// A number in metres, the whole text and nothing else.
-bool ParseMetres(const std::string& text, double& value) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  value = std::strtod(text.c_str(), &end);
-  return errno == 0 && end == text.c_str() + text.size();
-}
-
-}  // namespace
 
 TessellationOptions ParseTessellationOptions(const std::optional<std::string>& box_option,
                                              const std::optional<std::string>& theta_option) {
   TessellationOptions options;
-  if (box_option) {
-    const std::string& box = *box_option;
-    std::vector<std::string> parts(1);
-    for (const char c : box) {
-      if (c == ',') {
-        parts.emplace_back();
-      } else {
-        parts.back() += c;
-      }
-    }
-    std::vector<double> sides(parts.size());
-    bool numbers = parts.size() == 3;
-    for (std::size_t i = 0; numbers && i < parts.size(); ++i) {
-      numbers = ParseMetres(parts[i], sides[i]);
-    }
-    if (!numbers) {
-      throw InputError("--box", "'" + box + "' is not W,D,H in metres (e.g. 0.6,0.6,1.8)");
-    }
-    try {
-      CheckBox(sides[0], sides[1], sides[2]);
-    } catch (const std::invalid_argument& e) {
-      throw InputError("--box", e.what());
-    }
-    options.box_width = sides[0];
-    options.box_depth = sides[1];
-    options.box_height = sides[2];
-  }
-  if (theta_option) {
-    const std::string& theta = *theta_option;
-    if (!ParseMetres(theta, options.theta)) {
-      throw InputError("--theta", "'" + theta + "' is not a length in metres (e.g. 0.1)");
-    }
-    try {
-      CheckTheta(options.theta);
-    } catch (const std::invalid_argument& e) {
-      throw InputError("--theta", e.what());
-    }
-  }
+  if (box_option) AssignBox(*box_option, options);
+  if (theta_option) AssignTheta(*theta_option, options);
   return options;
 }
 

@@ -7,24 +7,13 @@
 #include <vector>
 
 #include "app/cli/commands.h"
+#include "app/cli/job_options_cli.h"
 #include "app/jobs/classify_job.h"
 #include "app/jobs/train_job.h"
 #include "core/util/error.h"
 
 namespace tessera::cli {
 namespace {
-
-BoostKind ParseBoostKind(const std::string& name) {
-  if (name == "real") return BoostKind::kReal;
-  if (name == "discrete") return BoostKind::kDiscrete;
-  throw InputError("--boost", "'" + name + "' is not real or discrete");
-}
-
-std::set<size_t> ModelVoxels(const AttributeModel& model) {
-  std::set<size_t> voxels;
-  for (const ModelStump& s : model.stumps) voxels.insert(static_cast<size_t>(s.voxel));
-  return voxels;
-}
 
 nlohmann::json TrainJson(const TrainJobOptions& o, const TrainJobResult& r) {
   return {{"out", o.out.string()},
@@ -50,64 +39,21 @@ nlohmann::json TrainJson(const TrainJobOptions& o, const TrainJobResult& r) {
           {"cache_file", r.cache_file.string()}};
 }
 
-void PrintTrain(const TrainJobOptions& o, const TrainJobResult& r) {
-  std::printf("trained %s on %lld samples (%lld yes, %lld no) with the %s features, %s backend\n",
-              o.attribute.c_str(), static_cast<long long>(r.samples),
-              static_cast<long long>(r.positives), static_cast<long long>(r.negatives),
-              o.feature_set.c_str(), o.learner.backend.c_str());
-  if (r.too_few_votes + r.ties + r.outside_sequences > 0) {
-    std::printf("left out %lld samples with too few votes, %lld ties, %lld outside --sequence\n",
-                static_cast<long long>(r.too_few_votes), static_cast<long long>(r.ties),
-                static_cast<long long>(r.outside_sequences));
-  }
-  std::printf("voxel filter kept %zu of %zu voxels: %zu columns\n", r.voxels_kept, r.voxels_total,
-              r.columns);
-  std::printf("features %.1f s (%s %s), learner %.1f s\n", r.feature_seconds,
-              r.cache_built ? "computed into" : "cached in", r.cache_file.c_str(),
-              r.training_seconds);
-  std::printf("wrote %s: %zu stumps on %zu voxels\n", o.out.c_str(), r.model.stumps.size(),
-              ModelVoxels(r.model).size());
-}
-
 void RegisterTrainCommand(CLI::App& app, Context& context) {
   auto* cmd = app.add_subcommand("train", "train an attribute classifier on a dataset file");
   struct Args {
     TrainJobOptions options;
-    std::string boost = "real";
-    std::optional<std::string> box, theta;
+    JobOptions described;
+    std::unique_ptr<CliJobOptions> cli;
   };
   auto args = std::make_shared<Args>();
-  TrainJobOptions& o = args->options;
-  cmd->add_option("--dataset", o.dataset, "the .h5 dataset file (tessera export)")->required();
-  cmd->add_option("--attribute", o.attribute, "the attribute to learn")->required();
-  cmd->add_option("--out", o.out, "the model file to write (.json)")->required();
-  cmd->add_option("--features", o.feature_set,
-                  "feature set of Fig. 3: baseline, extents, scaling, rgb, hsv, ycbcr (default), "
-                  "all");
-  cmd->add_option("--weak", o.learner.boost.weak_count, "weak classifiers n_weak (default 100)");
-  cmd->add_option("--backend", o.learner.backend, "own (default) or opencv (cv::ml::Boost)")
-      ->check(CLI::IsMember({"own", "opencv"}));
-  cmd->add_option("--boost", args->boost, "real (default) or discrete AdaBoost");
-  cmd->add_option("--sequence", o.sequences, "train on these SRL sequences only (1-4)")
-      ->delimiter(',')
-      ->allow_extra_args(false);
-  cmd->add_option("--frame-step", o.frame_step,
-                  "keep every N-th frame of sequences 2-4 (default 5, as the paper)");
-  cmd->add_flag("!--no-balance", o.balance, "train on all labelled samples, unbalanced");
-  cmd->add_option("--seed", o.seed, "seed of the balancing (default 1)");
-  cmd->add_option("--box", args->box, "parent volume W,D,H in metres (default 0.6,0.6,1.8)");
-  cmd->add_option("--theta", args->theta, "protrusion tolerance in metres (default 0.1)");
-  cmd->add_option("--cache", o.data.cache_dir,
-                  "feature cache folder (default $XDG_CACHE_HOME/tessera/features)");
-  cmd->add_option("--threads", o.data.threads, "threads (default: one per core)");
-  cmd->add_flag("--force", o.force, "replace an existing model file");
+  DescribeTrainOptions(args->options, args->described);
+  args->cli = std::make_unique<CliJobOptions>(*cmd, args->described);
   cmd->add_flag("--json", context.json, "machine-readable output on stdout");
   cmd->add_flag("-q,--quiet", context.quiet, "print nothing but errors and results");
   cmd->callback([&context, args] {
-    TrainJobOptions options = args->options;
-    options.learner.boost.kind = ParseBoostKind(args->boost);
-    options.learner.boost.threads = options.data.threads;
-    options.data.box = ParseTessellationOptions(args->box, args->theta);
+    args->cli->Apply();
+    const TrainJobOptions options = args->options;
     const TrainJobResult result = [&] {
       TerminalProgress progress(context);
       return RunTrain(options, progress, context.stop.get_token());
@@ -115,7 +61,8 @@ void RegisterTrainCommand(CLI::App& app, Context& context) {
     if (context.json) {
       PrintJson(TrainJson(options, result));
     } else if (!context.quiet) {
-      PrintTrain(options, result);
+      for (const std::string& line : TrainSummary(options, result))
+        std::printf("%s\n", line.c_str());
     }
   });
 }

@@ -20,6 +20,7 @@ void RegisterWriteFixtures(CLI::App& app, Context& context);
 void RegisterSynth(CLI::App& app, Context& context);
 void RegisterAttributes(CLI::App& app, Context& context);  // attributes add|list
 void RegisterPersons(CLI::App& app, Context& context);   // persons list|assign|rename|merge|subject
+void RegisterTrackCommands(CLI::App& app, Context& context);  // tracks ..., detections ...
 void RegisterVote(CLI::App& app, Context& context);      // vote
 void RegisterVotes(CLI::App& app, Context& context);     // votes import|export
 void RegisterLabels(CLI::App& app, Context& context);    // labels, conflicts, adjudicate

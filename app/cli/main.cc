@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
   cli::RegisterSynth(app, context);
   cli::RegisterAttributes(app, context);
   cli::RegisterPersons(app, context);
+  cli::RegisterTrackCommands(app, context);
   cli::RegisterVote(app, context);
   cli::RegisterVotes(app, context);
   cli::RegisterLabels(app, context);

@@ -2,6 +2,7 @@
 # stop token.
 add_library(tessera_jobs
   annotation.cc
+  box_options.cc
   check_frames.cc
   classify_job.cc
   dataset_info_job.cc
@@ -15,6 +16,9 @@ add_library(tessera_jobs
   evaluate_rounds.cc
   evaluate_splits.cc
   export_samples.cc
+  job_options.cc
+  person_region.cc
+  review_job.cc
   labels_job.cc
   votes_job.cc
   import_job.cc

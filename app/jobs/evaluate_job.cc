@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "app/jobs/box_options.h"
 #include "app/jobs/evaluate_results.h"
 #include "app/jobs/evaluate_rounds.h"
 #include "app/jobs/evaluate_splits.h"
@@ -101,8 +104,105 @@ std::vector<EvalCell> GridCells(const std::string& grid) {
   return cells;
 }
 
+void DescribeEvaluateOptions(EvaluateOptions& o, JobOptions& out) {
+  out.Path("--dataset", o.dataset, "the .h5 dataset file (tessera export)", OptionKind::kInputPath,
+           true);
+  out.Strings("--attributes", o.attributes, "attributes, comma-separated (default: all)");
+  out.Integer("--rounds", o.protocol.rounds, "rounds of random sub-sampling");
+  out.Choice("--grid", o.grid, {"demo", "paper"},
+             "demo (ours with Y'CbCr and HOG on the four subsets) or paper (Fig. 3-5)");
+  out.Text("--name", o.name, "experiment name (default evaluate-<UTC time>)");
+  out.Integer("--seed", o.protocol.seed, "seed of the splits and balancing");
+  out.Integer("--frame-step", o.protocol.frame_step, "keep every N-th frame of sequences 2-4");
+  out.Path("--splits", o.splits,
+           "folder of official SRL split lists (train.txt with val.txt, or <name>_train.txt with "
+           "<name>_test.txt): each pair is one round, in place of --rounds and --frame-step");
+  out.Integer("--weak", o.learner.boost.weak_count, "weak classifiers n_weak");
+  out.Choice("--backend", o.learner.backend, {"own", "opencv"}, "the boosting learner");
+  DescribeBoxOptions(o.data.box, out);
+  out.Path("--cache", o.data.cache_dir,
+           "feature cache folder (default $XDG_CACHE_HOME/tessera/features)");
+  out.Threads(o.data.threads, o.learner.boost.threads, "threads (0: one per core)");
+}
+
+JobRun MakeEvaluateJob(const std::filesystem::path& project) {
+  auto options = std::make_shared<EvaluateOptions>();
+  options->project = project;
+  JobRun job;
+  job.title = "Evaluate";
+  DescribeEvaluateOptions(*options, job.options);
+  job.run = [options](ProgressSink& progress, std::stop_token stop) {
+    const EvaluateResult result = RunEvaluate(*options, progress, stop);
+    std::vector<std::string> lines = EvaluateSummary(result);
+    for (const std::string& w : result.warnings) lines.push_back("warning: " + w);
+    return lines;
+  };
+  return job;
+}
+
+std::vector<std::string> EvaluateSummary(const EvaluateResult& r) {
+  std::vector<std::string> lines;
+  char line[512];
+  const nlohmann::json results = nlohmann::json::parse(r.results_json);
+  std::snprintf(line, sizeof line, "experiment %lld '%s': %lld predictions in %.0f s",
+                static_cast<long long>(r.experiment_id), r.name.c_str(),
+                static_cast<long long>(r.predictions), r.seconds);
+  lines.emplace_back(line);
+  if (const auto& splits = results["splits"]; splits.is_object()) {
+    std::snprintf(
+        line, sizeof line,
+        "split lists: %lld pairs; %lld of %lld listed samples matched, %lld labels differ "
+        "from the dataset's (the lists' are used)",
+        static_cast<long long>(splits["pairs"].get<int64_t>()),
+        static_cast<long long>(splits["matched"].get<int64_t>()),
+        static_cast<long long>(splits["listed"].get<int64_t>()),
+        static_cast<long long>(splits["label_disagreements"].get<int64_t>()));
+    lines.emplace_back(line);
+  }
+  for (const auto& [attribute, a] : results["attributes"].items()) {
+    std::snprintf(line, sizeof line, "%s", attribute.c_str());
+    lines.emplace_back(line);
+    for (const auto& [cell, c] : a["cells"].items()) {
+      const auto& accuracy = c["summary"]["accuracy"];
+      const auto& person = c["summary"]["person_accuracy"];
+      if (c["skipped"].is_string()) {
+        std::snprintf(line, sizeof line, "  %-22s skipped: %s", cell.c_str(),
+                      c["skipped"].get<std::string>().c_str());
+        lines.emplace_back(line);
+        continue;
+      }
+      if (accuracy.is_null()) {
+        std::snprintf(line, sizeof line,
+                      "  %-22s no balanced test set (one class on the test side)", cell.c_str());
+        lines.emplace_back(line);
+        continue;
+      }
+      std::snprintf(line, sizeof line, "  %-22s %5.1f%% +- %4.1f  (per person %s)", cell.c_str(),
+                    100.0 * accuracy["mean"].get<double>(), 100.0 * accuracy["std"].get<double>(),
+                    person.is_null() ? "-"
+                                     : (std::to_string(static_cast<int>(
+                                            std::lround(100.0 * person["mean"].get<double>()))) +
+                                        "%")
+                                           .c_str());
+      lines.emplace_back(line);
+    }
+  }
+  if (!results["hog_available"].get<bool>()) {
+    std::snprintf(line, sizeof line, "HOG: not applicable (the dataset file has no image crops)");
+    lines.emplace_back(line);
+  }
+  std::snprintf(line, sizeof line, "report: tessera report %s", r.name.c_str());
+  lines.emplace_back(line);
+  return lines;
+}
+
 void EvaluateOptions::Check() const {
   GridCells(grid);
+  // The lists are the rounds and the frames: other values would be silently ignored.
+  const ProtocolOptions defaults;
+  if (!splits.empty() &&
+      (protocol.rounds != defaults.rounds || protocol.frame_step != defaults.frame_step))
+    throw InputError("--splits", "replaces --rounds and --frame-step; give one or the other");
   protocol.Check();
   learner.Check();
   data.box.Check();

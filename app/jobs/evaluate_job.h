@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "app/jobs/job_options.h"
 #include "app/jobs/training.h"
 #include "core/evaluation/protocol.h"
 #include "core/util/progress.h"
@@ -41,8 +42,12 @@ struct EvaluateOptions {
   // The official SRL split lists (docs/evaluation.md, Official split lists): each pair of lists
   // is one round of its category on its subset, in place of random sub-sampling. Empty: none.
   std::filesystem::path splits;
-  void Check() const;  // throws std::invalid_argument
+  void Check() const;  // throws std::invalid_argument, or InputError naming the option
 };
+
+// The evaluation's options as the CLI and the Studio's dialog offer them (job_options.h), bound
+// to `options`; the project comes from the caller.
+void DescribeEvaluateOptions(EvaluateOptions& options, JobOptions& out);
 
 struct EvaluateResult {
   int64_t experiment_id = 0;
@@ -58,5 +63,13 @@ struct EvaluateResult {
 // nothing).
 EvaluateResult RunEvaluate(const EvaluateOptions& options, ProgressSink& progress,
                            const std::stop_token& stop = {});
+
+// What an evaluation did, as the CLI prints it and the Studio shows it: the experiment, then each
+// attribute's cells with their accuracy (mean ± std over the rounds, per person).
+std::vector<std::string> EvaluateSummary(const EvaluateResult& result);
+
+// The evaluation as a Studio dialog runs it (job_options.h), over a new EvaluateOptions of
+// `project`.
+JobRun MakeEvaluateJob(const std::filesystem::path& project);
 
 }  // namespace tessera

@@ -64,6 +64,8 @@ void AddFramesOf(const ProjectDatabase& db, const ExportOptions& options,
       ++plan.detections;
       if (!Contains(options.sources, d.source)) {
         ++plan.skipped_source;
+      } else if (d.review == DetectionReview::kRejected) {
+        ++plan.skipped_rejected;
       } else if (d.person_code.empty()) {
         ++plan.skipped_unassigned;
       } else if (d.observation.distance && *d.observation.distance < options.min_distance) {
@@ -142,6 +144,133 @@ void WriteDataset(const fs::path& temp, const DatasetHeader& header,
 }
 
 }  // namespace
+
+namespace {
+
+DetectionSource ParseSource(const std::string& name) {
+  for (DetectionSource s :
+       {DetectionSource::kGroundTruth, DetectionSource::kManual, DetectionSource::kDetector}) {
+    if (name == ToString(s)) return s;
+  }
+  throw InputError("--source", "'" + name + "' is not ground_truth, manual or detector");
+}
+
+// "KIND=N" sets the step of one sequence kind, a bare "N" the default.
+void ParseStep(const std::string& text, ExportOptions& options) {
+  const size_t equals = text.find('=');
+  const std::string number = equals == std::string::npos ? text : text.substr(equals + 1);
+  int64_t step = 0;
+  try {
+    step = ParseInteger("--frame-step", number);
+  } catch (const InputError&) {
+    throw InputError("--frame-step", "'" + text + "' is not N or KIND=N");
+  }
+  if (step < 1 || step > 1000000) throw InputError("--frame-step", "must be 1 or more");
+  if (equals == std::string::npos) {
+    options.default_step = static_cast<int>(step);
+  } else {
+    options.frame_steps[text.substr(0, equals)] = static_cast<int>(step);
+  }
+}
+
+}  // namespace
+
+void DescribeExportOptions(ExportOptions& o, JobOptions& out) {
+  out.Path("OUT", o.out, "the .h5 file to write (a new folder for --layout srl)",
+           OptionKind::kOutputPath, true);
+  out.Add({"--layout",
+           OptionKind::kChoice,
+           "hdf5 or srl",
+           {"hdf5", "srl"},
+           false,
+           [&o] { return std::string(o.layout == ExportLayout::kSrl ? "srl" : "hdf5"); },
+           [&o](const std::string& text) {
+             if (text != "hdf5" && text != "srl")
+               throw InputError("--layout", "'" + text + "' is not hdf5 or srl");
+             o.layout = text == "srl" ? ExportLayout::kSrl : ExportLayout::kHdf5;
+           }});
+  out.Add({"--source",
+           OptionKind::kList,
+           "detection sources, repeated or comma-separated: ground_truth, manual, detector",
+           {},
+           false,
+           [&o] {
+             std::string text;
+             for (const DetectionSource s : o.sources)
+               text += (text.empty() ? "" : ",") + std::string(ToString(s));
+             return text;
+           },
+           [&o](const std::string& text) {
+             o.sources.clear();
+             for (const std::string& s : SplitCommas(text)) o.sources.push_back(ParseSource(s));
+           }});
+  out.Integers("--recording", o.recordings,
+               "recording ids, repeated or comma-separated (default: all)");
+  out.Strings("--sequence-kind", o.sequence_kinds, "sequence kinds, e.g. srl_2 home");
+  out.Integers("--sequence", o.sequences, "SRL sequence numbers 1-4");
+  out.Add({"--frame-step",
+           OptionKind::kList,
+           "every N-th frame: N for all, KIND=N per sequence kind",
+           {},
+           false,
+           [&o] {
+             std::string text = std::to_string(o.default_step);
+             for (const auto& [kind, step] : o.frame_steps)
+               text += "," + kind + "=" + std::to_string(step);
+             return text;
+           },
+           [&o](const std::string& text) {
+             o.default_step = 1;
+             o.frame_steps.clear();
+             for (const std::string& step : SplitCommas(text)) ParseStep(step, o);
+           }});
+  out.Number("--min-distance", o.min_distance, "leave out detections nearer (metres)");
+  out.Strings("--attribute", o.attributes, "attributes to label (default: all)");
+  out.Integer("--min-votes", o.min_votes, "yes/no votes a label needs");
+  out.Flag("--blur-faces", o.blur_faces, "blur the head region of RGB crops and colours");
+  out.Flag("--force", o.force, "replace an existing file once the new one is complete");
+  out.Integer("--threads", o.threads, "frames decoded at once (0: one per core)");
+  out.Integer("--gzip", o.gzip_level, "gzip level 0-9");
+}
+
+JobRun MakeExportJob(const std::filesystem::path& project) {
+  auto options = std::make_shared<ExportOptions>();
+  options->project = project;
+  JobRun job;
+  job.title = "Export";
+  DescribeExportOptions(*options, job.options);
+  job.run = [options](ProgressSink& progress, std::stop_token stop) {
+    const ExportResult result = RunExport(*options, progress, stop);
+    std::vector<std::string> lines = ExportSummary(result);
+    for (const std::string& w : result.plan.warnings) lines.push_back("warning: " + w);
+    return lines;
+  };
+  return job;
+}
+
+std::vector<std::string> ExportSummary(const ExportResult& r) {
+  std::vector<std::string> lines;
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "wrote %s: %lld samples of %lld persons, %lld points, from %lld frames",
+                r.out.c_str(), static_cast<long long>(r.samples), static_cast<long long>(r.persons),
+                static_cast<long long>(r.points), static_cast<long long>(r.frames));
+  lines.emplace_back(line);
+  const int64_t left_out = r.skipped_empty + r.plan.skipped_unassigned + r.plan.skipped_near +
+                           r.plan.skipped_source + r.plan.skipped_rejected;
+  if (left_out > 0) {
+    std::snprintf(
+        line, sizeof line,
+        "left out %lld detections: %lld without points, %lld of no person, %lld nearer than "
+        "--min-distance, %lld of another source, %lld rejected in review",
+        static_cast<long long>(left_out), static_cast<long long>(r.skipped_empty),
+        static_cast<long long>(r.plan.skipped_unassigned),
+        static_cast<long long>(r.plan.skipped_near), static_cast<long long>(r.plan.skipped_source),
+        static_cast<long long>(r.plan.skipped_rejected));
+    lines.emplace_back(line);
+  }
+  return lines;
+}
 
 void ExportOptions::Check() const {
   if (project.empty()) throw InputError("--project", "is required");

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "app/jobs/job_options.h"
 #include "core/geometry/person_sample.h"
 #include "core/types/ground_truth.h"
 #include "core/util/progress.h"
@@ -43,6 +44,14 @@ struct ExportOptions {
   int StepFor(const std::string& sequence_kind) const;
 };
 
+// The export's options as both the CLI and the Studio's dialog offer them (job_options.h), bound
+// to `options`; the project comes from the caller.
+void DescribeExportOptions(ExportOptions& options, JobOptions& out);
+
+// The export as a Studio dialog runs it: the described options over a new ExportOptions of
+// `project`; the run checks them, exports, and returns ExportSummary's lines and the warnings.
+JobRun MakeExportJob(const std::filesystem::path& project);
+
 // One frame to decode and the detections to cut out of it.
 struct ExportFrame {
   const RecordingRow* recording = nullptr;
@@ -59,6 +68,7 @@ struct ExportPlan {
   int64_t skipped_unassigned = 0;  // detections of no person
   int64_t skipped_near = 0;        // nearer than min_distance
   int64_t skipped_source = 0;      // of another detection source
+  int64_t skipped_rejected = 0;    // rejected by a curator (docs/studio.md, Review)
   std::vector<std::string> warnings;
 };
 ExportPlan PlanExport(const ProjectDatabase& db, const ExportOptions& options);
@@ -79,6 +89,10 @@ struct ExportResult {
 // while the file is written in frame order, so the output is the same whatever the thread count.
 // Everything is written under a temporary name and renamed when complete; on any failure or stop
 // nothing is left behind and an existing output is unchanged.
+// What an export did, as the CLI prints it and the Studio shows it: the file written and what was
+// left out, one line each.
+std::vector<std::string> ExportSummary(const ExportResult& result);
+
 ExportResult RunExport(const ExportOptions& options, ProgressSink& progress,
                        std::stop_token stop = {});
 

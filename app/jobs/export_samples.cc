@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "core/detection/run_length.h"
+#include "app/jobs/person_region.h"
 #include "core/geometry/person_sample.h"
 #include "core/util/error.h"
 #include "io/files/output_file.h"
@@ -37,19 +37,6 @@ DatasetSample MetadataOf(const ExportFrame& frame, const DetectionRow& d) {
   s.visible_fraction = OrNaN(d.observation.visible_fraction);
   s.source = d.source;
   return s;
-}
-
-PersonRegion RegionOf(const DetectionRow& d) {
-  cv::Mat silhouette;
-  if (!d.silhouette.empty()) {
-    try {
-      silhouette = detection::DecodeRunLength(d.silhouette);
-    } catch (const std::invalid_argument& e) {
-      throw InputError("detection " + std::to_string(d.id), std::string("silhouette: ") + e.what());
-    }
-  }
-  return {silhouette, d.mask_value, d.observation.box, d.observation.centroid_world,
-          d.observation.head_top_world};
 }
 
 std::vector<DatasetSample> SamplesOfCrop(const ExportFrame& frame) {

@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <ctime>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <stdexcept>
 
+#include "app/jobs/box_options.h"
 #include "core/util/error.h"
 #include "io/files/model_file.h"
 #include "io/files/output_file.h"
@@ -85,6 +88,89 @@ std::string ModelProvenance(const std::filesystem::path& dataset, const std::str
       {"tool_version", std::string(TESSERA_VERSION) + " (" + TESSERA_GIT_COMMIT + ")"},
       {"created_at", UtcTimeIso()}}
       .dump();
+}
+
+void DescribeTrainOptions(TrainJobOptions& o, JobOptions& out) {
+  out.Path("--dataset", o.dataset, "the .h5 dataset file (tessera export)", OptionKind::kInputPath,
+           true);
+  out.Text("--attribute", o.attribute, "the attribute to learn", true);
+  out.Path("--out", o.out, "the model file to write (.json)", OptionKind::kOutputPath, true);
+  out.Text("--features", o.feature_set,
+           "feature set of Fig. 3: baseline, extents, scaling, rgb, hsv, ycbcr, all");
+  out.Integer("--weak", o.learner.boost.weak_count, "weak classifiers n_weak");
+  out.Choice("--backend", o.learner.backend, {"own", "opencv"}, "own or opencv (cv::ml::Boost)");
+  out.Add({"--boost",
+           OptionKind::kChoice,
+           "real or discrete AdaBoost",
+           {"real", "discrete"},
+           false,
+           [&o] { return std::string(BoostKindName(o.learner.boost.kind)); },
+           [&o](const std::string& text) {
+             if (text == "real") {
+               o.learner.boost.kind = BoostKind::kReal;
+             } else if (text == "discrete") {
+               o.learner.boost.kind = BoostKind::kDiscrete;
+             } else {
+               throw InputError("--boost", "'" + text + "' is not real or discrete");
+             }
+           }});
+  out.Integers("--sequence", o.sequences, "train on these SRL sequences only (1-4)");
+  out.Integer("--frame-step", o.frame_step, "keep every N-th frame of sequences 2-4, as the paper");
+  out.Add({"--no-balance",
+           OptionKind::kFlag,
+           "train on all labelled samples, unbalanced",
+           {},
+           false,
+           [&o] { return std::string(o.balance ? "false" : "true"); },
+           [&o](const std::string& text) { o.balance = text != "true"; }});
+  out.Integer("--seed", o.seed, "seed of the balancing");
+  DescribeBoxOptions(o.data.box, out);
+  out.Path("--cache", o.data.cache_dir,
+           "feature cache folder (default $XDG_CACHE_HOME/tessera/features)");
+  out.Threads(o.data.threads, o.learner.boost.threads, "threads (0: one per core)");
+  out.Flag("--force", o.force, "replace an existing model file");
+}
+
+std::vector<std::string> TrainSummary(const TrainJobOptions& o, const TrainJobResult& r) {
+  std::vector<std::string> lines;
+  char line[1024];
+  std::snprintf(line, sizeof line,
+                "trained %s on %lld samples (%lld yes, %lld no) with the %s features, %s backend",
+                o.attribute.c_str(), static_cast<long long>(r.samples),
+                static_cast<long long>(r.positives), static_cast<long long>(r.negatives),
+                o.feature_set.c_str(), o.learner.backend.c_str());
+  lines.emplace_back(line);
+  if (r.too_few_votes + r.ties + r.outside_sequences > 0) {
+    std::snprintf(line, sizeof line,
+                  "left out %lld samples with too few votes, %lld ties, %lld outside --sequence",
+                  static_cast<long long>(r.too_few_votes), static_cast<long long>(r.ties),
+                  static_cast<long long>(r.outside_sequences));
+    lines.emplace_back(line);
+  }
+  std::snprintf(line, sizeof line, "voxel filter kept %zu of %zu voxels: %zu columns",
+                r.voxels_kept, r.voxels_total, r.columns);
+  lines.emplace_back(line);
+  std::snprintf(line, sizeof line, "features %.1f s (%s %s), learner %.1f s", r.feature_seconds,
+                r.cache_built ? "computed into" : "cached in", r.cache_file.c_str(),
+                r.training_seconds);
+  lines.emplace_back(line);
+  std::set<int64_t> voxels;
+  for (const ModelStump& s : r.model.stumps) voxels.insert(static_cast<int64_t>(s.voxel));
+  std::snprintf(line, sizeof line, "wrote %s: %zu stumps on %zu voxels", o.out.c_str(),
+                r.model.stumps.size(), voxels.size());
+  lines.emplace_back(line);
+  return lines;
+}
+
+JobRun MakeTrainJob() {
+  auto options = std::make_shared<TrainJobOptions>();
+  JobRun job;
+  job.title = "Train";
+  DescribeTrainOptions(*options, job.options);
+  job.run = [options](ProgressSink& progress, std::stop_token stop) {
+    return TrainSummary(*options, RunTrain(*options, progress, stop));
+  };
+  return job;
 }
 
 TrainJobResult RunTrain(const TrainJobOptions& options, ProgressSink& progress,

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "app/jobs/job_options.h"
 #include "app/jobs/training.h"
 #include "core/classifier/attribute_model.h"
 #include "core/util/progress.h"
@@ -39,6 +40,15 @@ struct TrainJobResult {
   bool cache_built = false;
   std::filesystem::path cache_file;
 };
+
+// The training's options as the CLI and the Studio's dialog offer them (job_options.h).
+void DescribeTrainOptions(TrainJobOptions& options, JobOptions& out);
+
+// What a training did, as the CLI prints it and the Studio shows it.
+std::vector<std::string> TrainSummary(const TrainJobOptions& options, const TrainJobResult& result);
+
+// The training as a Studio dialog runs it (job_options.h).
+JobRun MakeTrainJob();
 
 // Validates everything (dataset, attribute, output path) before any work; throws InputError.
 TrainJobResult RunTrain(const TrainJobOptions& options, ProgressSink& progress,

@@ -37,12 +37,12 @@ int main(int argc, char** argv) {
   const QCommandLineOption annotator("annotator", "the annotator whose votes you cast", "NAME");
   parser.addOption(annotator);
   const QCommandLineOption view(
-      "view", "the view to open the project in: summary, annotate or recordings", "VIEW");
+      "view", "the view to open the project in: summary, annotate, recordings or review", "VIEW");
   parser.addOption(view);
   parser.process(*app);
-  const QStringList views{"summary", "annotate", "recordings"};
+  const QStringList views{"summary", "annotate", "recordings", "review"};
   if (parser.isSet(view) && !views.contains(parser.value(view))) {
-    std::fprintf(stderr, "--view: '%s' is not summary, annotate or recordings\n",
+    std::fprintf(stderr, "--view: '%s' is not summary, annotate, recordings or review\n",
                  qPrintable(parser.value(view)));
     return 1;
   }
@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
     if (parser.value(view) == "summary") window.ShowSummary();
     if (parser.value(view) == "annotate") window.ShowAnnotate();
     if (parser.value(view) == "recordings") window.ShowBrowser();
+    if (parser.value(view) == "review") window.ShowReview();
   }
   window.show();
   return QCoreApplication::exec();

@@ -31,13 +31,13 @@ void DrawBoxes(cv::Mat& image, const std::vector<ViewAnnotation>& annotations) {
   }
 }
 
-cv::Vec3b HeightColour(float z, double max_height) {
-  const double t = std::clamp(static_cast<double>(z) / max_height, 0.0, 1.0);
+}  // namespace
+
+cv::Vec3b HeightColour(float z, double max_height_m) {
+  const double t = std::clamp(static_cast<double>(z) / max_height_m, 0.0, 1.0);
   return {static_cast<uint8_t>(60 + 195 * t), static_cast<uint8_t>(200 - 120 * t),
           static_cast<uint8_t>(255 - 200 * t)};
 }
-
-}  // namespace
 
 cv::Scalar TrackColour(const std::string& key) {
   // Bright and apart from each other on RGB images and on the depth colour map alike.

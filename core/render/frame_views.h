@@ -27,6 +27,9 @@ struct ViewAnnotation {
 // frame, so a track keeps its colour as the frames go by.
 cv::Scalar TrackColour(const std::string& key);
 
+// A point's colour by its height above the floor: blue at z = 0 to red at `max_height_m` (R, G, B).
+cv::Vec3b HeightColour(float z, double max_height_m = 2.5);
+
 // The RGB image with the annotations' boxes drawn.
 cv::Mat RgbView(const cv::Mat& rgb, const std::vector<ViewAnnotation>& annotations);
 

@@ -5,6 +5,7 @@ set(TESSERA_MIGRATIONS
   ${CMAKE_SOURCE_DIR}/schemas/migrations/0003_mask_value.sql
   ${CMAKE_SOURCE_DIR}/schemas/migrations/0004_experiment_cells.sql
   ${CMAKE_SOURCE_DIR}/schemas/migrations/0005_detector.sql
+  ${CMAKE_SOURCE_DIR}/schemas/migrations/0006_review.sql
 )
 tessera_embed_text(TARGET tessera_migrations_sql OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/migrations_sql.cc
                    NAMESPACE tessera::migrations FILES ${TESSERA_MIGRATIONS})
@@ -17,6 +18,7 @@ target_sources(tessera_io PRIVATE
   frames.cc
   labels.cc
   persons.cc
+  tracks.cc
   migrations.cc
   project_database.cc
   recording_writer.cc

@@ -1,8 +1,10 @@
 #include "io/db/db_util.h"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "core/util/error.h"
 #include "io/db/sqlite_handle.h"
 
 namespace tessera::db {
@@ -45,6 +47,25 @@ std::optional<VoteValue> ParseVoteCode(std::string_view code) {
     if (code == ToString(value)) return value;
   }
   ThrowDamaged("unknown vote value '" + std::string(code) + "'");
+}
+
+DetectionReview ParseReviewCode(std::string_view code) {
+  for (const auto review : {DetectionReview::kAccepted, DetectionReview::kRejected}) {
+    if (code == ToString(review)) return review;
+  }
+  ThrowDamaged("unknown detection review '" + std::string(code) + "'");
+}
+
+void CheckCode(const std::filesystem::path& project, const std::string& what,
+               const std::string& code) {
+  if (code.empty()) throw InputError(project, "a " + what + " code cannot be empty");
+  const bool plain = std::none_of(code.begin(), code.end(), [](char c) {
+    const auto u = static_cast<unsigned char>(c);
+    return u < 0x20 || u == 0x7f || c == ' ';
+  });
+  if (!plain) {
+    throw InputError(project, what + " code '" + code + "' holds blanks or control characters");
+  }
 }
 
 std::string ExtrinsicsToJson(const CameraToWorld& matrix) {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -20,6 +21,7 @@ namespace tessera::db {
 RecordingFormat ParseFormatCode(std::string_view code);  // throws on a damaged value
 DetectionSource ParseSourceCode(std::string_view code);
 std::optional<VoteValue> ParseVoteCode(std::string_view code);  // empty for NULL text ""
+DetectionReview ParseReviewCode(std::string_view code);         // throws on a damaged value
 
 // Camera-to-world as a JSON array of 16 numbers, row by row, printed to round-trip exactly.
 std::string ExtrinsicsToJson(const CameraToWorld& matrix);
@@ -29,6 +31,12 @@ CameraToWorld ExtrinsicsFromJson(std::string_view json);
 std::optional<int64_t> FindPersonId(sqlite3* db, const std::string& code);
 std::optional<int64_t> FindAttributeId(sqlite3* db, const std::string& name);
 std::optional<int64_t> FindAnnotatorId(sqlite3* db, const std::string& name);
+
+// Codes (persons, subjects, tracks) are shown in tables, CSV files and HDF5 strings: an
+// InputError for an empty one or one with blanks or control characters, which would make two
+// codes look alike. `what` names the kind ("person").
+void CheckCode(const std::filesystem::path& project, const std::string& what,
+               const std::string& code);
 
 // An exception for a value in the file that this build never writes: the project is damaged.
 [[noreturn]] void ThrowDamaged(std::string_view what);

@@ -20,12 +20,12 @@ constexpr const char* kSelectFrames = R"sql(
          (SELECT count(*) FROM detections d WHERE d.frame_id = f.id)
   FROM frames f)sql";
 
-// Column 25 is the frame's index (for RecordingDetections).
+// Column 26 is the frame's index (for RecordingDetections).
 constexpr const char* kSelectDetections = R"sql(
   SELECT d.id, d.frame_id, d.source, p.code, t.name, d.coordinates, d.box_x0, d.box_y0,
          d.box_x1, d.box_y1, d.head_x, d.head_y, d.head_z, d.centroid_x, d.centroid_y,
          d.centroid_z, d.visible_fraction, d.distance, d.bearing_deg, d.orientation_deg, d.score,
-         d.mask_value, d.posture, d.head_visible_fraction, d.silhouette, f.frame_index
+         d.mask_value, d.posture, d.head_visible_fraction, d.silhouette, d.review, f.frame_index
   FROM detections d
   JOIN frames f ON f.id = d.frame_id
   LEFT JOIN persons p ON p.id = d.person_id
@@ -134,6 +134,7 @@ DetectionRow ReadDetection(const sqlite::Statement& row) {
   observation.posture = row.Text(22);
   observation.head_visible_fraction = row.OptDouble(23);
   detection.silhouette = row.Blob(24);
+  if (!row.IsNull(25)) detection.review = db::ParseReviewCode(row.Text(25));
   return detection;
 }
 
@@ -199,7 +200,7 @@ std::vector<std::pair<long, DetectionRow>> ProjectDatabase::RecordingDetections(
   if (source) select.Bind(2, ToString(*source));
   std::vector<std::pair<long, DetectionRow>> detections;
   while (select.Step())
-    detections.emplace_back(static_cast<long>(select.Int(25)), ReadDetection(select));
+    detections.emplace_back(static_cast<long>(select.Int(26)), ReadDetection(select));
   std::unordered_map<int64_t, DetectionRow*> by_id;
   for (auto& [frame, detection] : detections) by_id.emplace(detection.id, &detection);
   if (!detections.empty()) ReadHands(reader(), recording_id, true, by_id);

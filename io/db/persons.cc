@@ -10,20 +10,6 @@
 namespace tessera {
 namespace {
 
-// Codes are shown in tables, CSV files and HDF5 strings: no blanks or control characters, which
-// would make two codes look alike.
-void CheckCode(const std::filesystem::path& project, const std::string& what,
-               const std::string& code) {
-  if (code.empty()) throw InputError(project, "a " + what + " code cannot be empty");
-  const bool plain = std::none_of(code.begin(), code.end(), [](char c) {
-    const auto u = static_cast<unsigned char>(c);
-    return u < 0x20 || u == 0x7f || c == ' ';
-  });
-  if (!plain) {
-    throw InputError(project, what + " code '" + code + "' holds blanks or control characters");
-  }
-}
-
 int64_t PersonIdOrThrow(sqlite3* db, const std::filesystem::path& project,
                         const std::string& code) {
   const auto id = db::FindPersonId(db, code);
@@ -139,7 +125,7 @@ void MoveRows(sqlite3* db, int64_t kept, int64_t absorbed) {
 
 void ProjectDatabase::AssignTrack(int64_t recording_id, const std::string& track,
                                   const std::string& person_code) {
-  CheckCode(path_, "person", person_code);
+  db::CheckCode(path_, "person", person_code);
   Write([&] {
     sqlite::Statement recording(db_, "SELECT 1 FROM recordings WHERE id = ?1");
     recording.Bind(1, recording_id);
@@ -217,7 +203,7 @@ std::vector<PersonStats> ProjectDatabase::PersonsWithStats() const {
 }
 
 void ProjectDatabase::RenamePerson(const std::string& code, const std::string& new_code) {
-  CheckCode(path_, "person", new_code);
+  db::CheckCode(path_, "person", new_code);
   Write([&] {
     const int64_t id = PersonIdOrThrow(db_, path_, code);
     if (db::FindPersonId(db_, new_code)) {
@@ -249,7 +235,7 @@ void ProjectDatabase::MergePersons(const std::string& kept, const std::string& a
 }
 
 void ProjectDatabase::SetSubject(const std::string& person_code, const std::string& subject_code) {
-  CheckCode(path_, "subject", subject_code);
+  db::CheckCode(path_, "subject", subject_code);
   Write([&] {
     const int64_t id = PersonIdOrThrow(db_, path_, person_code);
     sqlite::Statement dataset(db_, "SELECT dataset FROM persons WHERE id = ?1");

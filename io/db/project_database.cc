@@ -127,6 +127,16 @@ const char* ToString(VoteValue value) {
   return "unknown";
 }
 
+const char* ToString(DetectionReview review) {
+  return review == DetectionReview::kAccepted ? "accepted" : "rejected";
+}
+
+DetectionReview ParseDetectionReview(const std::string& text) {
+  if (text == "accept" || text == "accepted") return DetectionReview::kAccepted;
+  if (text == "reject" || text == "rejected") return DetectionReview::kRejected;
+  throw InputError("--review", "'" + text + "' is not a review (accept, reject)");
+}
+
 int ProjectDatabase::LatestSchemaVersion() { return db::LatestSchemaVersion(); }
 
 void ProjectDatabase::Create(const fs::path& path) {

@@ -63,6 +63,13 @@ struct AttributeRow {
 enum class VoteValue { kYes, kNo, kUnsure };
 const char* ToString(VoteValue value);  // "yes", "no", "unsure": the text stored in votes.value
 
+// The curator's decision on a detection (docs/studio.md, Review); a rejected one is left out of
+// the export.
+enum class DetectionReview { kAccepted, kRejected };
+const char* ToString(DetectionReview review);  // "accepted", "rejected": detections.review
+// Parses a reviewer's word (accept, accepted, reject, rejected); InputError otherwise.
+DetectionReview ParseDetectionReview(const std::string& text);
+
 // One entry of a vote's history (table vote_history, written by triggers).
 struct VoteChange {
   std::string person_code;
@@ -161,6 +168,7 @@ struct DetectionRow {
   std::optional<int> mask_value;  // the person's value in the frame's instance mask, when known
   // Detector detections: the silhouette M, run-length encoded (detection::EncodeRunLength).
   std::vector<uint8_t> silhouette;
+  std::optional<DetectionReview> review;  // none: not reviewed
 };
 
 struct FrameFilter {
@@ -301,6 +309,23 @@ class ProjectDatabase {
   void MergePersons(const std::string& kept, const std::string& absorbed);
   // Moves a person to a subject, created when new; a subject left with no person is removed.
   void SetSubject(const std::string& person_code, const std::string& subject_code);
+
+  // --- tracks and the review of detections (io/db/tracks.cc) ---
+  // `absorbed` and `kept` are one person's track of a recording (a tracker lost and found them):
+  // the absorbed track's detections join `kept`, which keeps its person or takes the absorbed
+  // one's, and `absorbed` is removed. Refused (InputError, nothing changed) for tracks of two
+  // sources, of two different persons, or that both have a detection in one frame.
+  void MergeTracks(int64_t recording_id, const std::string& kept, const std::string& absorbed);
+  // Splits a track at a frame (a tracker that jumped from one human to another): its detections
+  // from frame index `from_frame` on move to a new track `new_name` of the same source, with no
+  // person. Refused when no detection or every one would move.
+  void SplitTrack(int64_t recording_id, const std::string& track, long from_frame,
+                  const std::string& new_name);
+  void RenameTrack(int64_t recording_id, const std::string& track, const std::string& new_name);
+  // Sets (or with nullopt clears) the review of detections by `reviewer`, all or nothing: an
+  // unknown id is an InputError naming it. Returns how many detections changed.
+  int64_t ReviewDetections(const std::vector<int64_t>& detection_ids,
+                           std::optional<DetectionReview> review, const std::string& reviewer);
 
   // --- detector output (io/db/detector_runs.cc) ---
   // Replaces the recording's detector detections and tracks by the run's: ground truth stays.

@@ -1,6 +1,7 @@
 tessera_add_test(tessera_jobs_test
   SOURCES check_frames_test.cc import_job_test.cc render_frame_job_test.cc synth_job_test.cc
           votes_job_test.cc labels_job_test.cc evaluate_splits_test.cc annotation_test.cc
+          job_options_test.cc
   LIBS tessera_jobs SQLite::SQLite3 nlohmann_json::nlohmann_json)
 tessera_add_test(tessera_cli_test
   SOURCES cli_test.cc cli_votes_test.cc cli_labels_test.cc cli_tessellations_test.cc

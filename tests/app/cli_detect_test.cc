@@ -4,6 +4,7 @@
 #include <sqlite3.h>
 
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "tests/app/cli_runner.h"
@@ -77,6 +78,85 @@ TEST_F(CliDetect, StoresTracksThatPersonsAssignLinksIntoTheExport) {
       RunTessera("export " + Project() + "--source detector --json '" + out.string() + "'");
   ASSERT_EQ(exported.status, 0) << exported.err;
   EXPECT_GT(json::parse(exported.out)["samples"].get<int>(), 0);
+}
+
+// The curator's review from the command line: tracks split and merged back, a rejected track
+// left out of the export, and bad input refused with the project unchanged.
+TEST_F(CliDetect, TracksAreSplitMergedAndReviewedAndTheExportLeavesRejectedOut) {
+  ASSERT_EQ(Detect(Model() + "--recording 1 -q").status, 0);
+  auto tracks = [&] {
+    const CliRun run = RunTessera("tracks list " + Project() + "--recording 1 --json");
+    EXPECT_EQ(run.status, 0) << run.err;
+    std::map<std::string, json> out;
+    const json listed = json::parse(run.out);
+    for (const json& t : listed["tracks"])
+      if (t["track"].is_string()) out[t["track"].get<std::string>()] = t;
+    return out;
+  };
+  const auto before = tracks();
+  ASSERT_TRUE(before.count("detector_001"));
+  const json first = before.at("detector_001");
+  const int64_t count = first["detections"].get<int64_t>();
+  ASSERT_GE(count, 2);
+  const long middle = (first["first_frame"].get<long>() + first["last_frame"].get<long>() + 1) / 2;
+  const CliRun split =
+      RunTessera("tracks split " + Project() + "--recording 1 detector_001 --frame " +
+                 std::to_string(middle) + " --name later");
+  ASSERT_EQ(split.status, 0) << split.err;
+  auto after = tracks();
+  EXPECT_EQ(after.at("detector_001")["detections"].get<int64_t>() +
+                after.at("later")["detections"].get<int64_t>(),
+            count);
+  EXPECT_GE(after.at("later")["first_frame"].get<long>(), middle);
+  ASSERT_EQ(RunTessera("tracks merge " + Project() + "--recording 1 detector_001 later -q").status,
+            0);
+  EXPECT_EQ(tracks().at("detector_001")["detections"].get<int64_t>(), count);
+  EXPECT_EQ(tracks().count("later"), 0u);
+
+  ASSERT_EQ(RunTessera("persons assign " + Project() +
+                       "--recording 1 --track detector_001 --person found_1 -q")
+                .status,
+            0);
+  const auto samples = [&] {
+    const fs::path out = dir_ / "found.h5";
+    const CliRun exported = RunTessera("export " + Project() +
+                                       "--source detector --force --json '" + out.string() + "'");
+    EXPECT_EQ(exported.status, 0) << exported.err;
+    return json::parse(exported.out);
+  };
+  const int all = samples()["samples"].get<int>();
+  ASSERT_GT(all, 0);
+  const CliRun rejected = RunTessera("detections reject " + Project() +
+                                     "--recording 1 --track detector_001 --reviewer ana");
+  ASSERT_EQ(rejected.status, 0) << rejected.err;
+  EXPECT_NE(rejected.out.find(std::to_string(count) + " of " + std::to_string(count)),
+            std::string::npos)
+      << rejected.out;
+  const json without = samples();
+  EXPECT_LT(without["samples"].get<int>(), all);
+  EXPECT_EQ(without["skipped"]["rejected"].get<int64_t>(), count);
+  const CliRun listed =
+      RunTessera("detections list " + Project() + "--recording 1 --track detector_001 --json");
+  ASSERT_EQ(listed.status, 0) << listed.err;
+  const json reviews = json::parse(listed.out);
+  for (const json& d : reviews["detections"]) EXPECT_EQ(d["review"], "rejected");
+  ASSERT_EQ(
+      RunTessera("detections clear " + Project() + "--recording 1 --track detector_001 -q").status,
+      0);
+  EXPECT_EQ(samples()["samples"].get<int>(), all);
+
+  const std::string bytes = ReadFileBytes(project_);
+  ExpectInputError(RunTessera("tracks merge " + Project() + "--recording 1 detector_001 nope"),
+                   "has no track 'nope'");
+  ExpectInputError(
+      RunTessera("tracks split " + Project() + "--recording 1 detector_001 --frame 99999"),
+      "nothing to split");
+  ExpectInputError(RunTessera("tracks rename " + Project() + "--recording 1 detector_001 'a b'"),
+                   "blanks");
+  ExpectInputError(RunTessera("detections accept " + Project() + "999999 --reviewer ana"),
+                   "no detection 999999");
+  EXPECT_NE(RunTessera("detections accept " + Project() + "1").status, 0);  // --reviewer required
+  EXPECT_EQ(ReadFileBytes(project_), bytes);
 }
 
 TEST_F(CliDetect, OneOrTwoThreadsStoreTheSameDetections) {

@@ -3,7 +3,7 @@ tessera_add_test(core_geometry_test
   LIBS tessera_core
   LABELS core)
 tessera_add_test(core_render_test
-  SOURCES render/fixture_scene_test.cc
+  SOURCES render/fixture_scene_test.cc render/cloud_scene_test.cc
   LIBS tessera_core
   LABELS core)
 tessera_add_test(core_synth_body_test

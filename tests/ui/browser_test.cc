@@ -46,6 +46,10 @@ class BrowserTest : public QObject {
     QCOMPARE(browser->rgbImage().width(), recording.intrinsics->width);
     QCOMPARE(browser->depthImage().height(), recording.intrinsics->height);
     const QImage first = browser->rgbImage();
+    // The 3D view's cloud is there; offscreen, without OpenGL, a line says why it is not drawn.
+    QVERIFY(browser->cloud()->cloud().has_value());
+    QVERIFY(browser->cloud()->cloud()->points.size() > 10000);
+    QVERIFY(!browser->cloud()->showsCloud());
 
     QWidget* focus = QApplication::focusWidget();
     QVERIFY(focus != nullptr);
@@ -86,9 +90,9 @@ class BrowserTest : public QObject {
     QCOMPARE(static_cast<double>(edge[1]), colour[1]);
     QCOMPARE(static_cast<double>(edge[2]), colour[2]);
     // The fixture's detections are ground truth: none of the detector's.
-    QVERIFY(tessera::DrawFrame(db, recording, frame, tessera::DetectionSource::kDetector)
+    QVERIFY(tessera::DrawFrame(db, recording, frame, {tessera::DetectionSource::kDetector})
                 .detections.empty());
-    QCOMPARE(tessera::DrawFrame(db, recording, frame, tessera::DetectionSource::kGroundTruth)
+    QCOMPARE(tessera::DrawFrame(db, recording, frame, {tessera::DetectionSource::kGroundTruth})
                  .detections.size(),
              pictures.detections.size());
   }

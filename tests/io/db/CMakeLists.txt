@@ -11,5 +11,6 @@ tessera_add_test(tessera_db_tests
           labels_test.cc
           experiments_test.cc
           detector_runs_test.cc
+          tracks_test.cc
   LIBS tessera_io SQLite::SQLite3
   LABELS io)

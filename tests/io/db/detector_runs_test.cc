@@ -156,7 +156,7 @@ TEST(DetectorSchema, MigratesASchemaFourProject) {
   testing::CreateProjectAtVersion(path, 4);
   auto db = ProjectDatabase::Open(path, ProjectDatabase::Access::kWrite);
   db.AddRecording(testing::MakeIndex(dir / "rec", "lab", 2, {"p1"}), {});
-  EXPECT_EQ(db.Summary().schema_version, 5);
+  EXPECT_EQ(db.Summary().schema_version, ProjectDatabase::LatestSchemaVersion());
   EXPECT_EQ(Count(db, "SELECT count(*) FROM detections WHERE posture IS NULL"), 2);
 }
 
