@@ -27,7 +27,7 @@ function(tessera_target_warnings target)
 endfunction()
 
 # Order matters: Qt 6 before PCL (DESIGN.md, build pitfalls: PCL's VTK drags in Qt 5 targets).
-find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Test)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Charts Test)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs ml objdetect video)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io sample_consensus segmentation people filters

@@ -24,3 +24,4 @@ shot studio_annotate "$demo/demo.db" --annotator carol --view annotate
 shot studio_recordings "$demo/detect.db" --view recordings
 shot studio_summary "$demo/demo.db" --view summary
 shot studio_review "$demo/demo.db" --annotator curator --view review
+shot studio_results "$demo/demo.db" --view results

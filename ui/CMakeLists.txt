@@ -22,6 +22,8 @@ add_library(tessera_ui
   project_session.cc
   recording_browser.cc
   recording_browser.h
+  results_view.cc
+  results_view.h
   review_models.cc
   review_models.h
   review_view.cc
@@ -31,5 +33,5 @@ add_library(tessera_ui
   start_page.h
 )
 target_include_directories(tessera_ui PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(tessera_ui PUBLIC Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets tessera_jobs)
+target_link_libraries(tessera_ui PUBLIC Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets Qt6::Charts tessera_jobs)
 tessera_target_warnings(tessera_ui)

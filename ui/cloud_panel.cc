@@ -78,6 +78,7 @@ void CloudPanel::SetFrame(const std::optional<FrameCloud>& cloud,
                           const std::vector<DetectionRow>& detections, bool fit,
                           const QString& reason) {
   cloud_ = cloud;
+  overlay_ = {};
   detections_ = detections;
   {
     const QSignalBlocker quiet(person_);
@@ -108,6 +109,19 @@ void CloudPanel::SetFrame(const std::optional<FrameCloud>& cloud,
   DrawSelection();
 }
 
+void CloudPanel::ShowCrop(const PointCloud& person, LineSet overlay, const QString& reason) {
+  std::optional<FrameCloud> cloud;
+  if (person.size() > 0) {
+    cloud.emplace();
+    cloud->points = FinitePoints(person);
+    cloud->person.assign(cloud->points.size(), -1);
+    cloud->crop_frame = true;
+  }
+  SetFrame(cloud, {}, true, reason);
+  overlay_ = std::move(overlay);
+  DrawSelection();
+}
+
 void CloudPanel::SelectPerson(int detection) {
   const bool valid = detection >= 0 && static_cast<size_t>(detection) < detections_.size();
   selected_track_ = valid ? TrackOf(detections_[static_cast<size_t>(detection)]) : std::string();
@@ -124,6 +138,10 @@ void CloudPanel::Recolour() {
 
 void CloudPanel::DrawSelection() {
   if (view_ == nullptr) return;
+  if (overlay_.segments() > 0) {
+    view_->SetSelection(overlay_);
+    return;
+  }
   const int item = person_->currentIndex() - 1;
   LineSet box;
   if (cloud_ && item >= 0 && static_cast<size_t>(item) < detections_.size()) {

@@ -28,6 +28,9 @@ class CloudPanel : public QWidget {
   // again when `fit` (a new recording), else kept. Without a cloud, `reason` is shown instead.
   void SetFrame(const std::optional<FrameCloud>& cloud, const std::vector<DetectionRow>& detections,
                 bool fit, const QString& reason = {});
+  // Shows one person's cloud in the crop frame with lines over it (a model's voxels), or `reason`
+  // when the cloud is empty.
+  void ShowCrop(const PointCloud& person, LineSet overlay, const QString& reason);
   void SetColouring(CloudColouring colouring);
   // The detection (an index into the last SetFrame's) to draw B around, or -1 for none.
   void SelectPerson(int detection);
@@ -37,6 +40,7 @@ class CloudPanel : public QWidget {
   // The cloud last given, shown or not.
   const std::optional<FrameCloud>& cloud() const { return cloud_; }
   int selectedPerson() const { return person_->currentIndex() - 1; }
+  const LineSet& overlay() const { return overlay_; }
   QComboBox* colourings() const { return colouring_; }
   QComboBox* persons() const { return person_; }
   QSpinBox* pointSize() const { return point_size_; }
@@ -58,6 +62,7 @@ class CloudPanel : public QWidget {
   std::optional<FrameCloud> cloud_;
   std::vector<DetectionRow> detections_;
   std::string selected_track_;  // kept across frames
+  LineSet overlay_;             // ShowCrop's lines, drawn in place of B
 };
 
 }  // namespace tessera::ui

@@ -44,6 +44,12 @@ QWidget* MakeField(const JobOption& option, QWidget* parent) {
       combo->setCurrentText(value);
       return combo;
     }
+    case OptionKind::kPathList: {
+      auto* lines = new QPlainTextEdit(value, parent);
+      lines->setPlaceholderText("one path per line");
+      lines->setMaximumHeight(80);
+      return lines;
+    }
     default: {
       auto* edit = new QLineEdit(value, parent);
       if (option.kind == OptionKind::kList) edit->setPlaceholderText("comma-separated");
@@ -56,6 +62,7 @@ QString FieldText(const QWidget* field) {
   if (const auto* box = qobject_cast<const QCheckBox*>(field))
     return box->isChecked() ? "true" : "false";
   if (const auto* combo = qobject_cast<const QComboBox*>(field)) return combo->currentText();
+  if (const auto* lines = qobject_cast<const QPlainTextEdit*>(field)) return lines->toPlainText();
   return qobject_cast<const QLineEdit*>(field)->text();
 }
 

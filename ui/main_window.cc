@@ -7,8 +7,11 @@
 #include <QSettings>
 #include <QStatusBar>
 
+#include "app/jobs/detect_job.h"
 #include "app/jobs/evaluate_job.h"
 #include "app/jobs/export_job.h"
+#include "app/jobs/import_job.h"
+#include "app/jobs/report_job.h"
 #include "app/jobs/train_job.h"
 
 namespace tessera::ui {
@@ -42,8 +45,8 @@ constexpr const char* kShortcuts =
     "person</td></tr>"
     "<tr><td><b>Ctrl+Z</b> / <b>Ctrl+Shift+Z</b></td><td>undo / redo a vote</td></tr>"
     "<tr><td><b>Ctrl+B</b></td><td>blind mode: hide the others' votes and the labels</td></tr>"
-    "<tr><td><b>Ctrl+1</b> / <b>Ctrl+2</b> / <b>Ctrl+3</b> / <b>Ctrl+4</b></td><td>project "
-    "summary / Annotate / recordings / Review</td></tr>"
+    "<tr><td><b>Ctrl+1</b> … <b>Ctrl+5</b></td><td>project summary / Annotate / recordings / "
+    "Review / Results</td></tr>"
     "<tr><td><b>Space</b>, <b>Left</b> / <b>Right</b></td><td>recordings: play or pause, one "
     "frame back / on</td></tr>"
     "<tr><td>mouse, <b>+</b> / <b>-</b>, <b>[</b> / <b>]</b>, <b>C</b>, <b>G</b>, "
@@ -67,6 +70,7 @@ MainWindow::MainWindow(QString annotator, QWidget* parent)
       annotate_(new AnnotateView(session_, undo_, pages_)),
       browser_(new RecordingBrowser(session_, pages_)),
       review_(new ReviewView(session_, pages_)),
+      results_(new ResultsView(session_, pages_)),
       blind_(new QAction("&Blind mode", this)) {
   auto* file = menuBar()->addMenu("&File");
   file->addAction("&New project…", QKeySequence::New, this, &MainWindow::ChooseAndCreate);
@@ -86,13 +90,23 @@ MainWindow::MainWindow(QString annotator, QWidget* parent)
   view->addAction("&Annotate", QKeySequence("Ctrl+2"), this, &MainWindow::ShowAnnotate);
   view->addAction("&Recordings", QKeySequence("Ctrl+3"), this, &MainWindow::ShowBrowser);
   view->addAction("Re&view", QKeySequence("Ctrl+4"), this, &MainWindow::ShowReview);
+  view->addAction("Re&sults", QKeySequence("Ctrl+5"), this, &MainWindow::ShowResults);
   auto* jobs = menuBar()->addMenu("&Jobs");
+  jobs->addAction("&Import…", QKeySequence("Ctrl+I"), this, [this] {
+    if (session_.IsOpen()) OpenJob(MakeImportJob(session_.database().path()));
+  });
+  jobs->addAction("&Detect…", QKeySequence("Ctrl+D"), this, [this] {
+    if (session_.IsOpen()) OpenJob(MakeDetectJob(session_.database().path()));
+  });
   jobs->addAction("&Export…", QKeySequence("Ctrl+E"), this, [this] {
     if (session_.IsOpen()) OpenJob(MakeExportJob(session_.database().path()));
   });
   jobs->addAction("&Train…", this, [this] { OpenJob(MakeTrainJob()); });
   jobs->addAction("E&valuate…", this, [this] {
     if (session_.IsOpen()) OpenJob(MakeEvaluateJob(session_.database().path()));
+  });
+  jobs->addAction("&Report…", this, [this] {
+    if (session_.IsOpen()) OpenJob(MakeReportJob(session_.database().path()));
   });
   view->addSeparator();
   blind_->setCheckable(true);
@@ -108,6 +122,7 @@ MainWindow::MainWindow(QString annotator, QWidget* parent)
   connect(annotate_, &AnnotateView::message, this, show);
   connect(browser_, &RecordingBrowser::message, this, show);
   connect(review_, &ReviewView::message, this, show);
+  connect(results_, &ResultsView::message, this, show);
   review_->SetReviewer(annotator_);
   connect(review_, &ReviewView::changed, this, [this] {
     summary_->setText(SummaryHtml(session_.database()));
@@ -131,6 +146,7 @@ MainWindow::MainWindow(QString annotator, QWidget* parent)
   pages_->addWidget(annotate_);
   pages_->addWidget(browser_);
   pages_->addWidget(review_);
+  pages_->addWidget(results_);
   setCentralWidget(pages_);
   start_->SetRecent(RecentProjects());
   CloseProject();
@@ -213,6 +229,14 @@ void MainWindow::ShowReview() {
   StatusLine();
 }
 
+void MainWindow::ShowResults() {
+  if (!session_.IsOpen()) return;
+  pages_->setCurrentWidget(results_);
+  results_->Refresh();
+  results_->experiments()->setFocus();
+  StatusLine();
+}
+
 JobDialog* MainWindow::OpenJob(JobRun job) {
   auto* dialog = new JobDialog(std::move(job), this);
   dialog->setAttribute(Qt::WA_DeleteOnClose);
@@ -237,6 +261,7 @@ void MainWindow::PollProject() {
     annotate_->Refresh();
     if (pages_->currentWidget() == browser_) browser_->Refresh();
     if (pages_->currentWidget() == review_) review_->Refresh();
+    if (pages_->currentWidget() == results_) results_->Refresh();
   } catch (const std::exception& e) {
     statusBar()->showMessage(QString::fromUtf8(e.what()));  // busy: the next poll tries again
   }

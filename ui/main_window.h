@@ -12,6 +12,7 @@
 #include "ui/job_dialog.h"
 #include "ui/project_session.h"
 #include "ui/recording_browser.h"
+#include "ui/results_view.h"
 #include "ui/review_view.h"
 #include "ui/start_page.h"
 
@@ -19,7 +20,7 @@ namespace tessera::ui {
 
 // Tessera Studio's main window (docs/studio.md). Without a project it shows the start page; with
 // one, the project's summary, the Annotate view, the recording browser and the curator's Review
-// (Ctrl+1, 2, 3, 4). It polls
+// and the researcher's Results (Ctrl+1 to 5). It polls
 // the project's data_version and refreshes when another writer (a CLI job, another Studio) has
 // committed.
 class MainWindow : public QMainWindow {
@@ -41,12 +42,14 @@ class MainWindow : public QMainWindow {
   AnnotateView* annotateView() const { return annotate_; }
   RecordingBrowser* browser() const { return browser_; }
   ReviewView* reviewView() const { return review_; }
+  ResultsView* resultsView() const { return results_; }
   QUndoStack* undoStack() const { return undo_; }
   QAction* blindAction() const { return blind_; }
   void ShowSummary();
   void ShowAnnotate();
   void ShowBrowser();
   void ShowReview();
+  void ShowResults();
   // Opens a job's dialog over the open project (Jobs menu); it is deleted when closed.
   JobDialog* OpenJob(JobRun job);
   // Refreshes the views when the project changed since the last look; what the poll timer runs.
@@ -74,6 +77,7 @@ class MainWindow : public QMainWindow {
   AnnotateView* annotate_;
   RecordingBrowser* browser_;
   ReviewView* review_;
+  ResultsView* results_;
   QAction* blind_;
   QTimer poll_;
   int64_t data_version_ = -1;

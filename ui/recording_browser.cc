@@ -1,5 +1,6 @@
 #include "ui/recording_browser.h"
 
+#include <QFileDialog>
 #include <QHBoxLayout>
 #include <QKeyEvent>
 #include <QSplitter>
@@ -35,6 +36,8 @@ RecordingBrowser::RecordingBrowser(const ProjectSession& session, QWidget* paren
       rgb_(new ImageView("no colour image", this)),
       depth_(new ImageView("no depth image", this)),
       cloud_(new CloudPanel(this)),
+      models_(new QPushButton("Classify with models…", this)),
+      scores_(new QListWidget(this)),
       timeline_(new QSlider(Qt::Horizontal, this)),
       where_(new QLabel(this)) {
   sources_->addItem("All detections");
@@ -66,6 +69,16 @@ RecordingBrowser::RecordingBrowser(const ProjectSession& session, QWidget* paren
   left_layout->setContentsMargins(0, 0, 0, 0);
   left_layout->addWidget(sources_);
   left_layout->addWidget(list_);
+  left_layout->addWidget(models_);
+  left_layout->addWidget(scores_);
+  scores_->setFocusPolicy(Qt::NoFocus);
+  scores_->setMaximumHeight(180);
+  scores_->hide();
+  models_->setFocusPolicy(Qt::NoFocus);
+  connect(models_, &QPushButton::clicked, this, [this] {
+    LoadModels(QFileDialog::getOpenFileNames(this, "Model files (tessera train)", {},
+                                             "Tessera models (*.json);;All files (*)"));
+  });
   auto* split = new QSplitter(this);
   split->addWidget(left);
   split->addWidget(right);
@@ -149,6 +162,7 @@ void RecordingBrowser::ShowFrame(int position) {
     depth_->SetImage(ToQImage(pictures.depth));
     cloud_->SetFrame(pictures.cloud, pictures.detections, fit_camera_,
                      QString("recording %1 has no sensor pose: no 3D view").arg(recording_.id));
+    ShowScores(pictures);
     fit_camera_ = false;
     error_.clear();
     where_->setText(QString("frame %1 · %2 of %3 · t = %4 s · %5 detections")
@@ -165,6 +179,54 @@ void RecordingBrowser::ShowFrame(int position) {
     cloud_->SetFrame(std::nullopt, {}, false, error_);
     where_->setText(error_);
     emit message(error_);
+  }
+}
+
+bool RecordingBrowser::LoadModels(const QStringList& files) {
+  if (files.isEmpty()) {
+    classifier_.reset();
+  } else {
+    try {
+      std::vector<std::filesystem::path> paths;
+      for (const QString& f : files) paths.emplace_back(f.toStdString());
+      classifier_ = std::make_unique<LiveClassifier>(paths);
+    } catch (const std::exception& e) {
+      error_ = ErrorLineOf(e);
+      emit message(error_);
+      return false;
+    }
+  }
+  ShowFrame(position());
+  return true;
+}
+
+void RecordingBrowser::ShowScores(const FramePictures& pictures) {
+  live_scores_.clear();
+  scores_->clear();
+  scores_->setVisible(classifier_ != nullptr);
+  if (classifier_ == nullptr) return;
+  if (!pictures.cloud) {
+    scores_->addItem("no cloud to classify (no sensor pose)");
+    return;
+  }
+  const std::vector<std::string>& attributes = classifier_->attributes();
+  for (size_t k = 0; k < pictures.detections.size() && k < pictures.cloud->crops.size(); ++k) {
+    const DetectionRow& d = pictures.detections[k];
+    live_scores_.push_back(classifier_->Classify(pictures.cloud->crops[k]));
+    QStringList parts;
+    for (size_t m = 0; m < attributes.size(); ++m) {
+      const Classification& c = live_scores_.back()[m];
+      parts << QString("%1 %2 (%3)")
+                   .arg(QString::fromStdString(attributes[m]), c.label == 1 ? "yes" : "no")
+                   .arg(c.score, 0, 'f', 2);
+    }
+    const std::string who = d.person_code.empty() ? d.track : d.person_code;
+    auto* item = new QListWidgetItem(QString::fromStdString(who) + ": " + parts.join(" · "));
+    const cv::Scalar colour = pictures.cloud->colours[k];
+    item->setForeground(QColor(static_cast<int>(colour[0]), static_cast<int>(colour[1]),
+                               static_cast<int>(colour[2]))
+                            .darker(160));
+    scores_->addItem(item);
   }
 }
 

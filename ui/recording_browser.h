@@ -3,11 +3,14 @@
 #include <QComboBox>
 #include <QLabel>
 #include <QListWidget>
+#include <QPushButton>
 #include <QSlider>
 #include <QTimer>
 #include <QWidget>
+#include <memory>
 #include <vector>
 
+#include "app/jobs/classify_job.h"
 #include "ui/cloud_panel.h"
 #include "ui/image_view.h"
 #include "ui/project_session.h"
@@ -42,6 +45,12 @@ class RecordingBrowser : public QWidget {
   const QImage& rgbImage() const { return rgb_->image(); }
   const QImage& depthImage() const { return depth_->image(); }
   CloudPanel* cloud() const { return cloud_; }
+  // Live classification (docs/studio.md): model files whose scores each person of the frames
+  // shown gets; an empty list stops it. False, with the CLI's line, when a file is refused.
+  bool LoadModels(const QStringList& files);
+  QListWidget* scores() const { return scores_; }
+  // The last frame's scores: per detection, one result per loaded model.
+  const std::vector<std::vector<Classification>>& liveScores() const { return live_scores_; }
   const QString& lastError() const { return error_; }
 
  signals:
@@ -57,12 +66,17 @@ class RecordingBrowser : public QWidget {
   ImageView* rgb_;
   ImageView* depth_;
   CloudPanel* cloud_;
+  QPushButton* models_;
+  QListWidget* scores_;
+  std::unique_ptr<LiveClassifier> classifier_;
+  std::vector<std::vector<Classification>> live_scores_;
   QSlider* timeline_;
   QLabel* where_;
   QTimer timer_;
   RecordingRow recording_;
   std::vector<FrameRow> frames_;
   QString error_;
+  void ShowScores(const FramePictures& pictures);
   bool fit_camera_ = true;  // the next frame shown is a new recording's
 };
 

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "app/cli/commands.h"
+#include "app/cli/job_options_cli.h"
 #include "app/jobs/detect_job.h"
 #include "app/jobs/evaluate_detector_job.h"
 #include "app/jobs/train_detector_job.h"
@@ -146,54 +147,23 @@ void PrintDetect(const DetectResult& r, bool as_json) {
          {"frames_per_second", r.seconds > 0 ? static_cast<double>(r.frames) / r.seconds : 0.0}});
     return;
   }
-  for (const DetectedRecording& d : r.recordings) {
-    std::printf("recording %lld: %lld detections in %lld frames, %lld tracks, %lld hands",
-                static_cast<long long>(d.recording_id), static_cast<long long>(d.detections),
-                static_cast<long long>(d.frames), static_cast<long long>(d.tracks),
-                static_cast<long long>(d.hands));
-    if (d.replaced_detections > 0)
-      std::printf(" (replacing %lld detections, %lld tracks)",
-                  static_cast<long long>(d.replaced_detections),
-                  static_cast<long long>(d.replaced_tracks));
-    std::printf("\n");
-    for (const auto& [track, person] : d.inherited)
-      std::printf("  %s keeps person %s\n", track.c_str(), person.c_str());
-    for (const std::string& person : d.dropped_persons)
-      std::printf("  person %s lost its track (--force)\n", person.c_str());
-  }
-  std::printf("%lld frames in %.1f s (%.1f frames/s)\n", static_cast<long long>(r.frames),
-              r.seconds, r.seconds > 0 ? static_cast<double>(r.frames) / r.seconds : 0.0);
+  for (const std::string& line : DetectSummary(r)) std::printf("%s\n", line.c_str());
 }
 
 void RegisterDetect(CLI::App& app, Context& context) {
   auto* cmd = app.add_subcommand(
       "detect", "find persons, hands and tracks in a project's recordings, or in PCD files");
   AddProjectOptions(*cmd, context);
-  struct Args {
-    DetectOptions project;
-    std::vector<std::filesystem::path> inputs;
-    std::string detector = "own";
-  };
-  auto args = std::make_shared<Args>();
-  DetectOptions& o = args->project;
-  cmd->add_option("--model", o.model, "the detector model file (train-detector)");
-  cmd->add_option("--detector", args->detector, "own (default) or pcl (PCL's people detector)");
-  cmd->add_option("--recording", o.recordings,
-                  "recording ids, repeated or comma-separated (default: all)")
-      ->delimiter(',')
-      ->allow_extra_args(false);
-  cmd->add_option("--threads", o.threads, "threads (default: one per core)");
-  cmd->add_flag("--force", o.force,
-                "detect again even where a track's person would be lost (docs/detection.md)");
-  cmd->add_option("INPUT", args->inputs,
+  auto args = std::make_shared<DescribedCommand<DetectOptions>>(*cmd, &DescribeDetectOptions);
+  auto inputs = std::make_shared<std::vector<std::filesystem::path>>();
+  cmd->add_option("INPUT", *inputs,
                   "organized PCD files or folders of them: detect there, without a project");
-  cmd->callback([&context, args] {
-    const DetectorKind kind = ParseDetectorKind(args->detector);
-    if (!args->inputs.empty()) {
-      if (!args->project.recordings.empty())
+  cmd->callback([&context, args, inputs] {
+    DetectOptions options = args->Parsed();
+    if (!inputs->empty()) {
+      if (!options.recordings.empty())
         throw InputError("--recording", "names project recordings; PCD inputs have none");
-      const DetectFilesOptions files{args->project.model, kind, args->inputs,
-                                     args->project.threads};
+      const DetectFilesOptions files{options.model, options.detector, *inputs, options.threads};
       const std::vector<DetectedCloud> clouds = [&] {
         TerminalProgress progress(context);
         return RunDetectFiles(files, progress, context.stop.get_token());
@@ -201,9 +171,7 @@ void RegisterDetect(CLI::App& app, Context& context) {
       if (!context.quiet || context.json) PrintFiles(clouds, context.json);
       return;
     }
-    DetectOptions options = args->project;
     options.project = context.ProjectPath();
-    options.detector = kind;
     const DetectResult r = [&] {
       TerminalProgress progress(context);
       return RunDetect(options, progress, context.stop.get_token());

@@ -17,17 +17,9 @@ void RegisterEvaluate(CLI::App& app, Context& context) {
   auto* cmd = app.add_subcommand(
       "evaluate", "the paper's evaluation protocol on a dataset file, stored as an experiment");
   AddProjectOptions(*cmd, context);
-  struct Args {
-    EvaluateOptions options;
-    JobOptions described;
-    std::unique_ptr<CliJobOptions> cli;
-  };
-  auto args = std::make_shared<Args>();
-  DescribeEvaluateOptions(args->options, args->described);
-  args->cli = std::make_unique<CliJobOptions>(*cmd, args->described);
+  auto args = std::make_shared<DescribedCommand<EvaluateOptions>>(*cmd, &DescribeEvaluateOptions);
   cmd->callback([&context, args] {
-    args->cli->Apply();
-    EvaluateOptions options = args->options;
+    EvaluateOptions options = args->Parsed();
     options.project = context.ProjectPath();
     const EvaluateResult result = [&] {
       TerminalProgress progress(context);

@@ -38,17 +38,9 @@ void RegisterExport(CLI::App& app, Context& context) {
   auto* cmd = app.add_subcommand(
       "export", "export person crops with labels as an HDF5 dataset (or the SRL layout)");
   AddProjectOptions(*cmd, context);
-  struct Args {
-    ExportOptions options;
-    JobOptions described;
-    std::unique_ptr<CliJobOptions> cli;
-  };
-  auto args = std::make_shared<Args>();
-  DescribeExportOptions(args->options, args->described);
-  args->cli = std::make_unique<CliJobOptions>(*cmd, args->described);
+  auto args = std::make_shared<DescribedCommand<ExportOptions>>(*cmd, &DescribeExportOptions);
   cmd->callback([&context, args] {
-    args->cli->Apply();
-    ExportOptions options = args->options;
+    ExportOptions options = args->Parsed();
     options.project = context.ProjectPath();
     const ExportResult result = [&] {
       TerminalProgress progress(context);

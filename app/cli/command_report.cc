@@ -6,6 +6,7 @@
 #include <string>
 
 #include "app/cli/commands.h"
+#include "app/cli/job_options_cli.h"
 #include "app/jobs/report_job.h"
 #include "io/db/project_database.h"
 
@@ -29,25 +30,16 @@ void PrintFailures(const std::vector<FailureCase>& cases) {
 
 void PrintReport(const ReportResult& r) {
   for (const std::string& w : r.warnings) std::cerr << "tessera: warning: " << w << "\n";
-  std::printf("wrote %s: report.html, report.json, %zu charts, %lld failure cases%s\n",
-              r.out_dir.c_str(), r.charts.size(), static_cast<long long>(r.failures),
-              r.crops ? "" : " (no crops)");
-  for (const std::string& s : r.statements) std::printf("  %s\n", s.c_str());
+  for (const std::string& line : ReportSummary(r)) std::printf("%s\n", line.c_str());
 }
 
 void RegisterReportCommand(CLI::App& app, Context& context) {
   auto* cmd = app.add_subcommand(
       "report", "an experiment's results as Figs. 3-6 of the paper (HTML, JSON, charts)");
   AddProjectOptions(*cmd, context);
-  auto options = std::make_shared<ReportOptions>();
-  cmd->add_option("EXPERIMENT", options->experiment, "experiment name or id (tessera experiments)")
-      ->required();
-  cmd->add_option("--out", options->out_dir, "folder to write (default: <experiment>-report)");
-  cmd->add_flag("--force", options->force, "replace an existing folder once the new one is done");
-  cmd->add_option("--failures", options->failures_per_attribute,
-                  "failure cases per attribute (default 12)");
-  cmd->callback([&context, options] {
-    ReportOptions o = *options;
+  auto args = std::make_shared<DescribedCommand<ReportOptions>>(*cmd, &DescribeReportOptions);
+  cmd->callback([&context, args] {
+    ReportOptions o = args->Parsed();
     o.project = context.ProjectPath();
     const ReportResult result = [&] {
       TerminalProgress progress(context);

@@ -41,19 +41,11 @@ nlohmann::json TrainJson(const TrainJobOptions& o, const TrainJobResult& r) {
 
 void RegisterTrainCommand(CLI::App& app, Context& context) {
   auto* cmd = app.add_subcommand("train", "train an attribute classifier on a dataset file");
-  struct Args {
-    TrainJobOptions options;
-    JobOptions described;
-    std::unique_ptr<CliJobOptions> cli;
-  };
-  auto args = std::make_shared<Args>();
-  DescribeTrainOptions(args->options, args->described);
-  args->cli = std::make_unique<CliJobOptions>(*cmd, args->described);
+  auto args = std::make_shared<DescribedCommand<TrainJobOptions>>(*cmd, &DescribeTrainOptions);
   cmd->add_flag("--json", context.json, "machine-readable output on stdout");
   cmd->add_flag("-q,--quiet", context.quiet, "print nothing but errors and results");
   cmd->callback([&context, args] {
-    args->cli->Apply();
-    const TrainJobOptions options = args->options;
+    const TrainJobOptions options = args->Parsed();
     const TrainJobResult result = [&] {
       TerminalProgress progress(context);
       return RunTrain(options, progress, context.stop.get_token());

@@ -19,19 +19,20 @@ void RegisterRelink(CLI::App& app, Context& context);
 void RegisterWriteFixtures(CLI::App& app, Context& context);
 void RegisterSynth(CLI::App& app, Context& context);
 void RegisterAttributes(CLI::App& app, Context& context);  // attributes add|list
-void RegisterPersons(CLI::App& app, Context& context);   // persons list|assign|rename|merge|subject
+void RegisterPersons(CLI::App& app, Context& context);  // persons list|assign|rename|merge|subject
 void RegisterTrackCommands(CLI::App& app, Context& context);  // tracks ..., detections ...
-void RegisterVote(CLI::App& app, Context& context);      // vote
-void RegisterVotes(CLI::App& app, Context& context);     // votes import|export
-void RegisterLabels(CLI::App& app, Context& context);    // labels, conflicts, adjudicate
-void RegisterExport(CLI::App& app, Context& context);    // export
-void RegisterDataset(CLI::App& app, Context& context);   // dataset info
-void RegisterFeatures(CLI::App& app, Context& context);  // features
+void RegisterVote(CLI::App& app, Context& context);           // vote
+void RegisterVotes(CLI::App& app, Context& context);          // votes import|export
+void RegisterLabels(CLI::App& app, Context& context);         // labels, conflicts, adjudicate
+void RegisterExport(CLI::App& app, Context& context);         // export
+void RegisterDataset(CLI::App& app, Context& context);        // dataset info
+void RegisterFeatures(CLI::App& app, Context& context);       // features
 void RegisterTessellations(CLI::App& app, Context& context);  // tessellations
 void RegisterTrain(CLI::App& app, Context& context);          // train, classify
 void RegisterEvaluate(CLI::App& app, Context& context);       // evaluate
 void RegisterReport(CLI::App& app, Context& context);         // report, failures, experiments
-void RegisterDetection(CLI::App& app, Context& context);  // train-detector, detect, evaluate-detector
+void RegisterDetection(CLI::App& app,
+                       Context& context);  // train-detector, detect, evaluate-detector
 void RegisterEvaluateDetector(CLI::App& app, Context& context);
 void RegisterHelp(CLI::App& app, Context& context);
 

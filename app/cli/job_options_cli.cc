@@ -14,6 +14,9 @@ CliJobOptions::CliJobOptions(CLI::App& command, const JobOptions& options) {
         slot.cli =
             command.add_option(o.name, slot.list, o.help)->delimiter(',')->allow_extra_args(false);
         break;
+      case OptionKind::kPathList:  // no delimiter: a path may hold a comma
+        slot.cli = command.add_option(o.name, slot.list, o.help)->type_name("PATH");
+        break;
       default:
         slot.cli = command.add_option(o.name, slot.text, o.help);
         if (o.kind == OptionKind::kChoice) slot.cli->check(CLI::IsMember(o.choices));
@@ -36,9 +39,12 @@ void CliJobOptions::Apply() const {
       case OptionKind::kFlag:
         slot.option->assign(slot.flag ? "true" : "false");
         break;
-      case OptionKind::kList: {
+      case OptionKind::kList:
+      case OptionKind::kPathList: {
+        const char* separator = slot.option->kind == OptionKind::kList ? "," : "\n";
         std::string joined;
-        for (const std::string& item : slot.list) joined += (joined.empty() ? "" : ",") + item;
+        for (const std::string& item : slot.list)
+          joined += (joined.empty() ? "" : separator) + item;
         slot.option->assign(joined);
         break;
       }

@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <deque>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,28 @@ class CliJobOptions {
     bool flag = false;
   };
   std::deque<Slot> slots_;  // stable addresses: CLI11 writes into them
+};
+
+// A command's options struct with its job's descriptions added to `command`. In the command's
+// callback, Parsed() gives the options as typed: each text given parsed and checked by the job.
+template <typename Options>
+class DescribedCommand {
+ public:
+  DescribedCommand(CLI::App& command, void (*describe)(Options&, JobOptions&)) {
+    describe(options_, described_);
+    cli_ = std::make_unique<CliJobOptions>(command, described_);
+  }
+  DescribedCommand(const DescribedCommand&) = delete;  // the descriptions point into options_
+  DescribedCommand& operator=(const DescribedCommand&) = delete;
+  Options Parsed() {
+    cli_->Apply();
+    return options_;
+  }
+
+ private:
+  Options options_;
+  JobOptions described_;
+  std::unique_ptr<CliJobOptions> cli_;
 };
 
 }  // namespace tessera::cli

@@ -18,6 +18,7 @@ add_library(tessera_jobs
   export_samples.cc
   job_options.cc
   person_region.cc
+  results_job.cc
   review_job.cc
   labels_job.cc
   votes_job.cc

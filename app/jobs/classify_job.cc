@@ -156,3 +156,22 @@ ClassifyResult RunClassify(const ClassifyOptions& options, ProgressSink& progres
 }
 
 }  // namespace tessera
+
+namespace tessera {
+
+LiveClassifier::LiveClassifier(const std::vector<std::filesystem::path>& models) : files_(models) {
+  for (const std::filesystem::path& file : models) {
+    AttributeModel model = ReadModelFile(file);
+    attributes_.push_back(model.attribute);
+    classifiers_.emplace_back(std::move(model));
+  }
+}
+
+std::vector<Classification> LiveClassifier::Classify(const PointCloud& crop) {
+  std::vector<Classification> out;
+  out.reserve(classifiers_.size());
+  for (Classifier& c : classifiers_) out.push_back(c.Classify(crop));
+  return out;
+}
+
+}  // namespace tessera

@@ -40,4 +40,22 @@ struct ClassifyResult {
 ClassifyResult RunClassify(const ClassifyOptions& options, ProgressSink& progress,
                            const std::stop_token& stop = {});
 
+// The Studio's live classification (docs/studio.md, Live classification): model files loaded
+// once, then each person crop of the frames shown scored by every model, with the core's
+// Classifier, as `tessera classify` scores a PCD file.
+class LiveClassifier {
+ public:
+  // Loads the model files; InputError naming the first that cannot be read.
+  explicit LiveClassifier(const std::vector<std::filesystem::path>& models);
+  const std::vector<std::string>& attributes() const { return attributes_; }
+  const std::vector<std::filesystem::path>& files() const { return files_; }
+  // One result per model, in the order the files were given. `crop` is in the crop frame.
+  std::vector<Classification> Classify(const PointCloud& crop);
+
+ private:
+  std::vector<std::filesystem::path> files_;
+  std::vector<std::string> attributes_;
+  std::vector<Classifier> classifiers_;
+};
+
 }  // namespace tessera

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <mutex>
 #include <nlohmann/json.hpp>
 
@@ -264,6 +265,65 @@ std::vector<DetectedCloud> RunDetectFiles(const DetectFilesOptions& options, Pro
     progress.Report("detecting", static_cast<int64_t>(i + 1), static_cast<int64_t>(files.size()));
   }
   return out;
+}
+
+}  // namespace tessera
+
+namespace tessera {
+
+void DescribeDetectOptions(DetectOptions& o, JobOptions& out) {
+  out.Path("--model", o.model, "the detector model file (train-detector)");
+  out.Add({"--detector",
+           OptionKind::kChoice,
+           "own or pcl (PCL's people detector)",
+           {"own", "pcl"},
+           false,
+           [&o] { return std::string(DetectorKindName(o.detector)); },
+           [&o](const std::string& text) { o.detector = ParseDetectorKind(text); }});
+  out.Integers("--recording", o.recordings,
+               "recording ids, repeated or comma-separated (default: all)");
+  out.Integer("--threads", o.threads, "threads (0: one per core)");
+  out.Flag("--force", o.force,
+           "detect again even where a track's person would be lost (docs/detection.md)");
+}
+
+std::vector<std::string> DetectSummary(const DetectResult& r) {
+  std::vector<std::string> lines;
+  char line[512];
+  for (const DetectedRecording& d : r.recordings) {
+    std::string text;
+    std::snprintf(line, sizeof line,
+                  "recording %lld: %lld detections in %lld frames, %lld tracks, %lld hands",
+                  static_cast<long long>(d.recording_id), static_cast<long long>(d.detections),
+                  static_cast<long long>(d.frames), static_cast<long long>(d.tracks),
+                  static_cast<long long>(d.hands));
+    text = line;
+    if (d.replaced_detections > 0) {
+      std::snprintf(line, sizeof line, " (replacing %lld detections, %lld tracks)",
+                    static_cast<long long>(d.replaced_detections),
+                    static_cast<long long>(d.replaced_tracks));
+      text += line;
+    }
+    lines.push_back(text);
+    for (const auto& [track, person] : d.inherited)
+      lines.push_back("  " + track + " keeps person " + person);
+    for (const std::string& person : d.dropped_persons)
+      lines.push_back("  person " + person + " lost its track (--force)");
+  }
+  std::snprintf(line, sizeof line, "%lld frames in %.1f s (%.1f frames/s)",
+                static_cast<long long>(r.frames), r.seconds,
+                r.seconds > 0 ? static_cast<double>(r.frames) / r.seconds : 0.0);
+  lines.emplace_back(line);
+  return lines;
+}
+
+JobRun MakeDetectJob(const std::filesystem::path& project) {
+  DetectOptions options;
+  options.project = project;
+  return MakeJobRun("Detect", std::move(options), &DescribeDetectOptions,
+                    [](const DetectOptions& o, ProgressSink& progress, std::stop_token stop) {
+                      return DetectSummary(RunDetect(o, progress, stop));
+                    });
 }
 
 }  // namespace tessera

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "app/jobs/job_options.h"
 #include "core/detection/detector_model.h"
 #include "core/detection/person_detector.h"
 #include "core/tracking/track_linker.h"
@@ -70,6 +71,14 @@ struct DetectResult {
 
 DetectResult RunDetect(const DetectOptions& options, ProgressSink& progress,
                        const std::stop_token& stop = {});
+
+// Detection in a project's recordings as the CLI and the Studio's dialog offer it
+// (job_options.h); the project comes from the caller.
+void DescribeDetectOptions(DetectOptions& options, JobOptions& out);
+// What a detection run did, per recording, as the CLI prints it and the Studio shows it.
+std::vector<std::string> DetectSummary(const DetectResult& result);
+// Detection as a Studio dialog runs it, over a new DetectOptions of `project`.
+JobRun MakeDetectJob(const std::filesystem::path& project);
 
 // `tessera detect --model D.json FILE.pcd|FOLDER...`: organized PCD files as a PCL grabber
 // writes them (camera frame), the floor fitted per file as the import does, nothing stored.

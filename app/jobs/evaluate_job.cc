@@ -126,18 +126,15 @@ void DescribeEvaluateOptions(EvaluateOptions& o, JobOptions& out) {
 }
 
 JobRun MakeEvaluateJob(const std::filesystem::path& project) {
-  auto options = std::make_shared<EvaluateOptions>();
-  options->project = project;
-  JobRun job;
-  job.title = "Evaluate";
-  DescribeEvaluateOptions(*options, job.options);
-  job.run = [options](ProgressSink& progress, std::stop_token stop) {
-    const EvaluateResult result = RunEvaluate(*options, progress, stop);
-    std::vector<std::string> lines = EvaluateSummary(result);
-    for (const std::string& w : result.warnings) lines.push_back("warning: " + w);
-    return lines;
-  };
-  return job;
+  EvaluateOptions options;
+  options.project = project;
+  return MakeJobRun("Evaluate", std::move(options), &DescribeEvaluateOptions,
+                    [](const EvaluateOptions& o, ProgressSink& progress, std::stop_token stop) {
+                      const EvaluateResult result = RunEvaluate(o, progress, stop);
+                      std::vector<std::string> lines = EvaluateSummary(result);
+                      for (const std::string& w : result.warnings) lines.push_back("warning: " + w);
+                      return lines;
+                    });
 }
 
 std::vector<std::string> EvaluateSummary(const EvaluateResult& r) {

@@ -32,6 +32,11 @@ json CellRoundJson(const CellRound& r) {
   j["persons"] = CountsJson(r.persons);
   j["train_samples"] = r.train_samples;
   j["train_accuracy"] = Number(r.train_accuracy);
+  if (!r.voxels.empty()) {
+    json voxels = json::object();
+    for (const auto& [voxel, stumps] : r.voxels) voxels[std::to_string(voxel)] = stumps;
+    j["voxels"] = voxels;
+  }
   return j;
 }
 

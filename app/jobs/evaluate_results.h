@@ -30,6 +30,9 @@ struct CellRound {
   BinaryCounts balanced, frames, persons;
   int64_t train_samples = 0;
   double train_accuracy = std::nan("");
+  // The voxels (indexes into the experiment's tessellation set) the round's boosting model
+  // splits on, with its stumps in each: what the Studio draws over a failure (docs/evaluation.md).
+  std::map<int64_t, int64_t> voxels;
 };
 
 // Everything an attribute's cells give over the rounds.

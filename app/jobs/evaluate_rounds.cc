@@ -179,7 +179,8 @@ void Evaluation::RunTraining(AttributeRun& run, const EvalRound& round, const Tr
   };
   if (training.method == "hog" && !hog_.available) return skip(kSkipHogNotApplicable);
   if (!HasBothClasses(train, labels)) return skip(kSkipOneClassInTraining);
-  const Scorer scorer = TrainScorer(run, training, train, labels, seed);
+  std::map<int64_t, int64_t> voxels;
+  const Scorer scorer = TrainScorer(run, training, train, labels, seed, voxels);
   const std::vector<double> train_scores = scorer(train);
   for (const EvalCell& cell : training.cells) {
     ++run.models[cell.Key()];
@@ -195,6 +196,7 @@ void Evaluation::RunTraining(AttributeRun& run, const EvalRound& round, const Tr
     result.split = round.split;
     result.train_samples = static_cast<int64_t>(train.size());
     result.train_accuracy = AccuracyOf(train_scores, train, labels);
+    result.voxels = voxels;
     Score(run, cell, round, test, scores, result, predictions);
     run.rounds[cell.Key()].push_back(result);
   }
@@ -202,7 +204,8 @@ void Evaluation::RunTraining(AttributeRun& run, const EvalRound& round, const Tr
 
 Evaluation::Scorer Evaluation::TrainScorer(AttributeRun& run, const Training& training,
                                            const std::vector<uint32_t>& train,
-                                           const std::vector<int8_t>& labels, uint64_t seed) {
+                                           const std::vector<int8_t>& labels, uint64_t seed,
+                                           std::map<int64_t, int64_t>& voxels) {
   if (training.method == "hog") {
     const HogSvm svm = TrainHogOnRows(hog_, data_.eval_samples(), train, labels, seed);
     return [this, svm](const std::vector<uint32_t>& rows) { return ScoreHog(hog_, svm, rows); };
@@ -217,6 +220,9 @@ Evaluation::Scorer Evaluation::TrainScorer(AttributeRun& run, const Training& tr
       ++usage[FeatureTable()[s.column % kFeatureCount].name];
     }
   }
+  // A matrix column is voxel × kFeatureCount + feature (the feature usage above reads the same).
+  for (const Stump& s : trained.model.stumps)
+    ++voxels[static_cast<int64_t>(s.column / kFeatureCount)];
   return [&matrix, model = trained.model](const std::vector<uint32_t>& rows) {
     return ScoreRows(model, matrix, rows);
   };

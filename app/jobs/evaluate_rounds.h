@@ -66,9 +66,10 @@ class Evaluation {
   std::vector<uint32_t> TrainRows(const EvalRound& round, const Training& training,
                                   uint64_t seed) const;
   std::vector<uint32_t> TestRows(const EvalRound& round, const EvalCell& cell) const;
+  // Trains the cell's model and returns its scorer; `voxels` gets the voxels its stumps use.
   Scorer TrainScorer(AttributeRun& run, const Training& training,
                      const std::vector<uint32_t>& train, const std::vector<int8_t>& labels,
-                     uint64_t seed);
+                     uint64_t seed, std::map<int64_t, int64_t>& voxels);
   void Score(AttributeRun& run, const EvalCell& cell, const EvalRound& round,
              const std::vector<uint32_t>& test, const std::vector<double>& scores,
              CellRound& result, std::vector<PredictionRow>& predictions) const;

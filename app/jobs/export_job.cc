@@ -234,18 +234,16 @@ void DescribeExportOptions(ExportOptions& o, JobOptions& out) {
 }
 
 JobRun MakeExportJob(const std::filesystem::path& project) {
-  auto options = std::make_shared<ExportOptions>();
-  options->project = project;
-  JobRun job;
-  job.title = "Export";
-  DescribeExportOptions(*options, job.options);
-  job.run = [options](ProgressSink& progress, std::stop_token stop) {
-    const ExportResult result = RunExport(*options, progress, stop);
-    std::vector<std::string> lines = ExportSummary(result);
-    for (const std::string& w : result.plan.warnings) lines.push_back("warning: " + w);
-    return lines;
-  };
-  return job;
+  ExportOptions options;
+  options.project = project;
+  return MakeJobRun("Export", std::move(options), &DescribeExportOptions,
+                    [](const ExportOptions& o, ProgressSink& progress, std::stop_token stop) {
+                      const ExportResult result = RunExport(o, progress, stop);
+                      std::vector<std::string> lines = ExportSummary(result);
+                      for (const std::string& w : result.plan.warnings)
+                        lines.push_back("warning: " + w);
+                      return lines;
+                    });
 }
 
 std::vector<std::string> ExportSummary(const ExportResult& r) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <map>
+#include <sstream>
 
 #include "app/jobs/check_frames.h"
 #include "core/geometry/backprojection.h"
@@ -151,6 +152,100 @@ ImportResult RunImport(const ImportOptions& options, ProgressSink& progress, std
       r.recording_id = result.recordings[row_of[prepared[i].import.fingerprint]].recording_id;
   }
   return result;
+}
+
+}  // namespace tessera
+
+namespace tessera {
+namespace {
+
+Intrinsics ParseIntrinsics(const std::string& text) {
+  std::istringstream in(text);
+  Intrinsics k;
+  char c1 = 0, c2 = 0, c3 = 0, c4 = 0, c5 = 0;
+  in >> k.width >> c1 >> k.height >> c2 >> k.fx >> c3 >> k.fy >> c4 >> k.cx >> c5 >> k.cy;
+  // Trailing blanks are fine; `in >> std::ws` on a stream already at its end would fail it.
+  const bool read = !in.fail();
+  if (read && !in.eof()) in >> std::ws;
+  if (!read || !in.eof() || c1 != ',' || c2 != ',' || c3 != ',' || c4 != ',' || c5 != ',' ||
+      !k.IsValid()) {
+    throw InputError("--intrinsics", "expected W,H,FX,FY,CX,CY (e.g. 640,480,525,525,319.5,239.5)");
+  }
+  return k;
+}
+
+std::string IntrinsicsText(const std::optional<Intrinsics>& k) {
+  if (!k) return {};
+  std::ostringstream out;
+  out << k->width << ',' << k->height << ',' << k->fx << ',' << k->fy << ',' << k->cx << ','
+      << k->cy;
+  return out.str();
+}
+
+std::string Count(int64_t n, const std::string& noun) {
+  return std::to_string(n) + " " + noun + (n == 1 ? "" : "s");
+}
+
+}  // namespace
+
+void DescribeImportOptions(ImportOptions& o, JobOptions& out) {
+  out.Paths("PATH", o.paths, "recording folders or files", true);
+  out.Add({"--format",
+           OptionKind::kText,
+           "tum, cad60, srl, pcd, grabber or tessera (default: detect)",
+           {},
+           false,
+           [&o] { return o.format ? std::string(ToString(*o.format)) : std::string(); },
+           [&o](const std::string& text) {
+             o.format = text.empty() ? std::nullopt
+                                     : std::optional<RecordingFormat>(ParseRecordingFormat(text));
+           }});
+  out.Text("--prefix", o.person_prefix, "prefix for the recording's person codes");
+  out.Add({"--intrinsics",
+           OptionKind::kText,
+           "W,H,FX,FY,CX,CY of the depth camera",
+           {},
+           false,
+           [&o] { return IntrinsicsText(o.reader.intrinsics); },
+           [&o](const std::string& text) {
+             o.reader.intrinsics =
+                 text.empty() ? std::nullopt : std::optional<Intrinsics>(ParseIntrinsics(text));
+           }});
+  out.Text("--tum-camera", o.reader.tum_camera, "freiburg1, freiburg2 or freiburg3 (TUM)");
+  out.Add({"--no-check",
+           OptionKind::kFlag,
+           "skip reading every image header before import",
+           {},
+           false,
+           [&o] { return std::string(o.check_files ? "false" : "true"); },
+           [&o](const std::string& text) { o.check_files = text != "true"; }});
+}
+
+std::vector<std::string> ImportSummary(const ImportResult& result) {
+  std::vector<std::string> lines;
+  for (const auto& r : result.recordings) {
+    for (const auto& w : r.warnings) lines.push_back("warning: " + r.path.string() + ": " + w);
+    if (r.already_imported) {
+      lines.push_back(r.path.string() + ": already imported as recording " +
+                      std::to_string(r.recording_id) + "; nothing to do");
+      continue;
+    }
+    lines.push_back(
+        "imported " + r.path.string() + " (" + ToString(r.format) + ") as recording " +
+        std::to_string(r.recording_id) + ": " + Count(r.frames, "frame") + ", " +
+        Count(r.persons, "person") +
+        (r.extrinsics_source.empty() ? "" : ", sensor pose from " + r.extrinsics_source));
+  }
+  return lines;
+}
+
+JobRun MakeImportJob(const std::filesystem::path& project) {
+  ImportOptions options;
+  options.project = project;
+  return MakeJobRun("Import", std::move(options), &DescribeImportOptions,
+                    [](const ImportOptions& o, ProgressSink& progress, std::stop_token stop) {
+                      return ImportSummary(RunImport(o, progress, stop));
+                    });
 }
 
 }  // namespace tessera

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "app/jobs/job_options.h"
 #include "core/geometry/floor_fit.h"
 #include "core/util/progress.h"
 #include "io/readers/recording.h"
@@ -47,5 +48,13 @@ struct ImportResult {
 // was. Re-importing the same content is a no-op that the result reports.
 ImportResult RunImport(const ImportOptions& options, ProgressSink& progress,
                        std::stop_token stop = {});
+
+// The import's options as the CLI and the Studio's dialog offer them (job_options.h); the project
+// comes from the caller.
+void DescribeImportOptions(ImportOptions& options, JobOptions& out);
+// What an import did, one line per recording (warnings first), as the CLI prints it.
+std::vector<std::string> ImportSummary(const ImportResult& result);
+// The import as a Studio dialog runs it, over a new ImportOptions of `project`.
+JobRun MakeImportJob(const std::filesystem::path& project);
 
 }  // namespace tessera

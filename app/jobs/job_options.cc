@@ -213,6 +213,27 @@ void JobOptions::Integers(const std::string& name, std::vector<int>& target,
   Add(IntegerList(name, target, help));
 }
 
+void JobOptions::Paths(const std::string& name, std::vector<std::filesystem::path>& target,
+                       const std::string& help, bool required) {
+  Add({name,
+       OptionKind::kPathList,
+       help,
+       {},
+       required,
+       [&target] {
+         std::string out;
+         for (const auto& p : target) out += (out.empty() ? "" : "\n") + p.string();
+         return out;
+       },
+       [&target](const std::string& text) {
+         target.clear();
+         std::stringstream in(text);
+         std::string line;
+         while (std::getline(in, line))
+           if (!line.empty()) target.emplace_back(line);
+       }});
+}
+
 const JobOption& JobOptions::Find(const std::string& name) const {
   for (const JobOption& o : options_)
     if (o.name == name) return o;

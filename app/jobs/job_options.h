@@ -18,7 +18,18 @@ namespace tessera {
 // option manager is the model. Values travel as text, the form both a command line and a dialog's
 // fields have; an option's text round-trips: Assign(Value()) leaves the option as it was.
 
-enum class OptionKind { kInputPath, kOutputPath, kText, kInteger, kNumber, kFlag, kChoice, kList };
+// kList: comma-separated values; kPathList: paths, one per line (a path may hold a comma).
+enum class OptionKind {
+  kInputPath,
+  kOutputPath,
+  kText,
+  kInteger,
+  kNumber,
+  kFlag,
+  kChoice,
+  kList,
+  kPathList
+};
 
 struct JobOption {
   std::string name;  // "--min-distance", or a positional argument's name in capitals ("OUT")
@@ -52,6 +63,8 @@ class JobOptions {
   void Strings(const std::string& name, std::vector<std::string>& target, const std::string& help);
   void Integers(const std::string& name, std::vector<int64_t>& target, const std::string& help);
   void Integers(const std::string& name, std::vector<int>& target, const std::string& help);
+  void Paths(const std::string& name, std::vector<std::filesystem::path>& target,
+             const std::string& help, bool required = false);
 
   const std::vector<JobOption>& all() const { return options_; }
   // The option called `name`; std::out_of_range when the job has none.
@@ -73,5 +86,20 @@ struct JobRun {
   JobOptions options;
   std::function<std::vector<std::string>(ProgressSink&, std::stop_token)> run;
 };
+
+// A JobRun over a new `Options` (its project set when it has one): `describe` binds the options,
+// `run(options, progress, stop)` runs the job and returns its lines.
+template <typename Options, typename Run>
+JobRun MakeJobRun(std::string title, Options initial, void (*describe)(Options&, JobOptions&),
+                  Run run) {
+  auto options = std::make_shared<Options>(std::move(initial));
+  JobRun job;
+  job.title = std::move(title);
+  describe(*options, job.options);
+  job.run = [options, run](ProgressSink& progress, std::stop_token stop) {
+    return run(*options, progress, stop);
+  };
+  return job;
+}
 
 }  // namespace tessera

@@ -76,7 +76,10 @@ FrameCloud CropCloud(const PointCloud& crop, const std::vector<DetectionRow>& de
   cloud.crop_frame = true;
   cloud.points = FinitePoints(crop);
   cloud.person.assign(cloud.points.size(), detections.empty() ? -1 : 0);
-  for (const DetectionRow& d : detections) cloud.colours.push_back(TrackColour(TrackKey(d)));
+  for (const DetectionRow& d : detections) {
+    cloud.colours.push_back(TrackColour(TrackKey(d)));
+    cloud.crops.push_back(cloud.points);
+  }
   return cloud;
 }
 
@@ -90,10 +93,11 @@ FrameCloud WorldCloud(const Frame& frame, const CameraToWorld& pose,
       FinitePoints(Transform(BackProject(frame.depth, frame.rgb, frame.intrinsics), pose), &kept);
   cv::Mat owner(frame.depth.size(), CV_16SC1, cv::Scalar(-1));
   for (size_t k = 0; k < detections.size(); ++k) {
-    const PersonCutOut cut =
-        CutOutPerson(frame.depth, {}, frame.mask, RegionOf(detections[k]), frame.intrinsics, pose);
+    PersonCutOut cut = CutOutPerson(frame.depth, frame.rgb, frame.mask, RegionOf(detections[k]),
+                                    frame.intrinsics, pose);
     owner.setTo(cv::Scalar(static_cast<double>(k)), cut.pixels);
     cloud.colours.push_back(TrackColour(TrackKey(detections[k])));
+    cloud.crops.push_back(std::move(cut.crop));
   }
   const auto* owners = owner.ptr<int16_t>();  // continuous: created here
   cloud.person.resize(kept.size());

@@ -38,7 +38,10 @@ struct FrameCloud {
   PointCloud points;                // finite points, unorganized
   std::vector<int16_t> person;      // per point: an index into FramePictures::detections, or -1
   std::vector<cv::Scalar> colours;  // per detection: its track's colour, as in the pictures
-  bool crop_frame = false;          // a pre-segmented crop: one person around the origin
+  // Per detection: the person's cut-out in the crop frame, with colours, as the export writes it
+  // (what the live classification scores).
+  std::vector<PointCloud> crops;
+  bool crop_frame = false;  // a pre-segmented crop: one person around the origin
 };
 
 // A frame as the Studio's recording browser shows it (docs/studio.md): the RGB image and the

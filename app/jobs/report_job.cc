@@ -280,3 +280,50 @@ std::vector<FailureCase> ListFailures(const fs::path& project, const std::string
 }
 
 }  // namespace tessera
+
+namespace tessera {
+
+nlohmann::json ExperimentReport(const ProjectDatabase& db, const std::string& experiment) {
+  const report::Experiment e = report::LoadExperiment(db, experiment);
+  json doc = ReportJson(e, report::OpenDataset(e));
+  // The accuracy-against-distance chart's data, which the report draws into a picture.
+  json distance = json::object();
+  for (const std::string& a : e.attributes) {
+    const std::string key = report::MainCell(e, a);
+    const json* bins = report::Member(e.Cell(a, key), "distance_bins");
+    if (bins != nullptr && !bins->empty()) distance[a] = {{"cell", key}, {"bins", *bins}};
+  }
+  doc["distance"] = distance;
+  return doc;
+}
+
+void DescribeReportOptions(ReportOptions& o, JobOptions& out) {
+  out.Text("EXPERIMENT", o.experiment, "experiment name or id (tessera experiments)", true);
+  out.Path("--out", o.out_dir, "folder to write (default: <experiment>-report)",
+           OptionKind::kOutputPath);
+  out.Flag("--force", o.force, "replace an existing folder once the new one is done");
+  out.Integer("--failures", o.failures_per_attribute, "failure cases per attribute");
+}
+
+std::vector<std::string> ReportSummary(const ReportResult& r) {
+  std::vector<std::string> lines = {"wrote " + r.out_dir.string() + ": report.html, report.json, " +
+                                    std::to_string(r.charts.size()) + " charts, " +
+                                    std::to_string(r.failures) + " failure cases" +
+                                    (r.crops ? "" : " (no crops)")};
+  for (const std::string& s : r.statements) lines.push_back("  " + s);
+  return lines;
+}
+
+JobRun MakeReportJob(const std::filesystem::path& project) {
+  ReportOptions options;
+  options.project = project;
+  return MakeJobRun("Report", std::move(options), &DescribeReportOptions,
+                    [](const ReportOptions& o, ProgressSink& progress, std::stop_token stop) {
+                      const ReportResult result = RunReport(o, progress, stop);
+                      std::vector<std::string> lines = ReportSummary(result);
+                      for (const std::string& w : result.warnings) lines.push_back("warning: " + w);
+                      return lines;
+                    });
+}
+
+}  // namespace tessera

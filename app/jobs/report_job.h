@@ -8,7 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "app/jobs/job_options.h"
 #include "core/util/progress.h"
+#include "io/db/project_database.h"
 
 namespace tessera {
 
@@ -68,5 +70,18 @@ std::vector<FailureCase> ListFailures(const std::filesystem::path& project,
 
 // One failure as the report's JSON and `tessera failures --json` give it.
 nlohmann::json FailureJson(const FailureCase& failure);
+
+// report.json's document for `experiment` (name or id), read without writing anything: Fig. 3
+// and Fig. 4 tables with mean ± std, Fig. 5 feature usage, the metrics, the checks; the charts'
+// list is empty, and `distance` holds each attribute's main cell's distance bins (`cell`, `bins`:
+// from, n, right). InputError for an unknown experiment or one that is not an evaluation.
+nlohmann::json ExperimentReport(const ProjectDatabase& db, const std::string& experiment);
+
+// The report's options as the CLI and the Studio's dialog offer them (job_options.h).
+void DescribeReportOptions(ReportOptions& options, JobOptions& out);
+// What a report wrote and what it found, as the CLI prints it (the warnings not included).
+std::vector<std::string> ReportSummary(const ReportResult& result);
+// The report as a Studio dialog runs it, over a new ReportOptions of `project`.
+JobRun MakeReportJob(const std::filesystem::path& project);
 
 }  // namespace tessera

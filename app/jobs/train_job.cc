@@ -163,14 +163,10 @@ std::vector<std::string> TrainSummary(const TrainJobOptions& o, const TrainJobRe
 }
 
 JobRun MakeTrainJob() {
-  auto options = std::make_shared<TrainJobOptions>();
-  JobRun job;
-  job.title = "Train";
-  DescribeTrainOptions(*options, job.options);
-  job.run = [options](ProgressSink& progress, std::stop_token stop) {
-    return TrainSummary(*options, RunTrain(*options, progress, stop));
-  };
-  return job;
+  return MakeJobRun("Train", TrainJobOptions{}, &DescribeTrainOptions,
+                    [](const TrainJobOptions& o, ProgressSink& progress, std::stop_token stop) {
+                      return TrainSummary(o, RunTrain(o, progress, stop));
+                    });
 }
 
 TrainJobResult RunTrain(const TrainJobOptions& options, ProgressSink& progress,

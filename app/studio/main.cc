@@ -37,12 +37,13 @@ int main(int argc, char** argv) {
   const QCommandLineOption annotator("annotator", "the annotator whose votes you cast", "NAME");
   parser.addOption(annotator);
   const QCommandLineOption view(
-      "view", "the view to open the project in: summary, annotate, recordings or review", "VIEW");
+      "view", "the view to open the project in: summary, annotate, recordings, review or results",
+      "VIEW");
   parser.addOption(view);
   parser.process(*app);
-  const QStringList views{"summary", "annotate", "recordings", "review"};
+  const QStringList views{"summary", "annotate", "recordings", "review", "results"};
   if (parser.isSet(view) && !views.contains(parser.value(view))) {
-    std::fprintf(stderr, "--view: '%s' is not summary, annotate, recordings or review\n",
+    std::fprintf(stderr, "--view: '%s' is not summary, annotate, recordings, review or results\n",
                  qPrintable(parser.value(view)));
     return 1;
   }
@@ -53,6 +54,7 @@ int main(int argc, char** argv) {
     if (parser.value(view) == "annotate") window.ShowAnnotate();
     if (parser.value(view) == "recordings") window.ShowBrowser();
     if (parser.value(view) == "review") window.ShowReview();
+    if (parser.value(view) == "results") window.ShowResults();
   }
   window.show();
   return QCoreApplication::exec();

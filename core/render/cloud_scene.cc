@@ -193,22 +193,39 @@ LineSet FloorGridFor(const PointCloud& world) {
   return FloorGrid(std::floor(std::max(min_x, -forward)), forward, -side, side);
 }
 
-LineSet ParentVolumeEdges(const Eigen::Vector2f& axis, float bearing_rad, float top_m,
-                          float depth_m, float width_m, const cv::Scalar& colour) {
-  const Eigen::Vector2f along(std::cos(bearing_rad), std::sin(bearing_rad));
+namespace {
+
+// The edges of a box turned about z: centred on `axis` with half extents `half` along `along`
+// and across it, from z0 to z1.
+LineSet TurnedBoxEdges(const Eigen::Vector2f& axis, const Eigen::Vector2f& along,
+                       const Eigen::Vector2f& half, float z0, float z1, const cv::Scalar& colour) {
   const Eigen::Vector2f across(-along.y(), along.x());
   Eigen::Vector3f corner[8];
   for (int k = 0; k < 8; ++k) {
-    const float a = (k & 1) ? 0.5f * depth_m : -0.5f * depth_m;
-    const float b = (k & 2) ? 0.5f * width_m : -0.5f * width_m;
+    const float a = (k & 1) ? half.x() : -half.x();
+    const float b = (k & 2) ? half.y() : -half.y();
     const Eigen::Vector2f xy = axis + a * along + b * across;
-    corner[k] = {xy.x(), xy.y(), (k & 4) ? top_m : 0.0f};
+    corner[k] = {xy.x(), xy.y(), (k & 4) ? z1 : z0};
   }
   LineSet edges;
   for (int k = 0; k < 8; ++k)
     for (const int bit : {1, 2, 4})
       if (!(k & bit)) edges.Add(corner[k], corner[k | bit], colour);
   return edges;
+}
+
+}  // namespace
+
+LineSet BoxEdges(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, const cv::Scalar& colour) {
+  const Eigen::Vector2f centre = 0.5f * (lo.head<2>() + hi.head<2>());
+  const Eigen::Vector2f half = 0.5f * (hi.head<2>() - lo.head<2>());
+  return TurnedBoxEdges(centre, Eigen::Vector2f::UnitX(), half, lo.z(), hi.z(), colour);
+}
+
+LineSet ParentVolumeEdges(const Eigen::Vector2f& axis, float bearing_rad, float top_m,
+                          float depth_m, float width_m, const cv::Scalar& colour) {
+  const Eigen::Vector2f along(std::cos(bearing_rad), std::sin(bearing_rad));
+  return TurnedBoxEdges(axis, along, {0.5f * depth_m, 0.5f * width_m}, 0.0f, top_m, colour);
 }
 
 }  // namespace tessera

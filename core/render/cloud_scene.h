@@ -66,6 +66,9 @@ LineSet FloorGrid(float x0, float x1, float y0, float y1, float step_m = 1.0f);
 // The grid for `world`: over the points' extent (the bird's-eye view's fit) in whole metres.
 LineSet FloorGridFor(const PointCloud& world);
 
+// The 12 edges of the axis-aligned box [lo, hi] (a voxel of a tessellation).
+LineSet BoxEdges(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, const cv::Scalar& colour);
+
 // The parent volume B of the first paper around a person, as the export's crop frame places it
 // (docs/studio.md): depth_m along the line of sight from the sensor (turned by `bearing_rad` about
 // z), width_m across, centred on the person's vertical axis at `axis`, from the floor to `top_m`

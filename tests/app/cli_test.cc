@@ -112,6 +112,26 @@ TEST_F(CliTest, ImportsFixturesAndReimportIsANoOp) {
   EXPECT_EQ(ReadFileBytes(project_), before);
 }
 
+// --intrinsics overrides the recording's calibration; the text is parsed to its end (it had
+// refused every value: `std::ws` on a stream at its end fails it).
+TEST_F(CliTest, IntrinsicsAreTakenAndABadOneIsOneLine) {
+  WriteTumFixture(dir_ / "tum", 2);
+  ExpectInputError(
+      ExpectUnchanged("import", "--intrinsics 640,480 '" + (dir_ / "tum").string() + "'"),
+      "--intrinsics: expected W,H,FX,FY,CX,CY");
+  const CliRun run = Tessera(
+      "import", "--intrinsics 640,480,500,501,320.5,240.5 '" + (dir_ / "tum").string() + "'");
+  ASSERT_EQ(run.status, 0) << run.err;
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open_v2(project_.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  sqlite3_stmt* fx = nullptr;
+  sqlite3_prepare_v2(db, "SELECT fx FROM recordings", -1, &fx, nullptr);
+  ASSERT_EQ(sqlite3_step(fx), SQLITE_ROW);
+  EXPECT_DOUBLE_EQ(sqlite3_column_double(fx, 0), 500.0);  // the given one, not freiburg's 517.3
+  sqlite3_finalize(fx);
+  sqlite3_close(db);
+}
+
 TEST_F(CliTest, ImportJsonReportsEachRecording) {
   WriteTumFixture(dir_ / "tum", 2);
   const CliRun run = Tessera("import", "--json '" + (dir_ / "tum").string() + "'");

@@ -5,8 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include "app/jobs/detect_job.h"
 #include "app/jobs/evaluate_job.h"
 #include "app/jobs/export_job.h"
+#include "app/jobs/import_job.h"
+#include "app/jobs/report_job.h"
 #include "app/jobs/train_job.h"
 #include "core/util/error.h"
 
@@ -34,6 +37,22 @@ TEST(JobOptions, EveryJobsOptionsRoundTrip) {
   JobOptions train_options;
   DescribeTrainOptions(t, train_options);
   ExpectRoundTrip(train_options);
+  ImportOptions i;
+  i.paths = {"/data/a,b", "/data/c"};  // a path may hold a comma
+  i.reader.intrinsics = Intrinsics{640, 480, 525.0, 525.0, 319.5, 239.5};
+  JobOptions import_options;
+  DescribeImportOptions(i, import_options);
+  ExpectRoundTrip(import_options);
+  EXPECT_EQ(i.paths.size(), 2u);
+  EXPECT_EQ(i.reader.intrinsics->cx, 319.5);
+  DetectOptions d;
+  JobOptions detect_options;
+  DescribeDetectOptions(d, detect_options);
+  ExpectRoundTrip(detect_options);
+  ReportOptions r;
+  JobOptions report_options;
+  DescribeReportOptions(r, report_options);
+  ExpectRoundTrip(report_options);
 }
 
 TEST(JobOptions, TextsReachTheJobsFields) {
@@ -46,8 +65,8 @@ TEST(JobOptions, TextsReachTheJobsFields) {
   options.Find("--layout").assign("srl");
   options.Find("--min-distance").assign("0.75");
   options.Find("--blur-faces").assign("true");
-  EXPECT_EQ(e.sources, (std::vector<DetectionSource>{DetectionSource::kDetector,
-                                                     DetectionSource::kManual}));
+  EXPECT_EQ(e.sources,
+            (std::vector<DetectionSource>{DetectionSource::kDetector, DetectionSource::kManual}));
   EXPECT_EQ(e.default_step, 3);
   EXPECT_EQ(e.StepFor("srl_2"), 5);
   EXPECT_EQ(e.recordings, (std::vector<int64_t>{4, 7}));
@@ -100,6 +119,16 @@ TEST(JobOptions, RefusalsNameTheOption) {
   EXPECT_EQ(Refusal(evaluate, "--grid", "all"), "--grid: 'all' is not one of demo, paper");
   EXPECT_EQ(Refusal(evaluate, "--seed", "-1"), "--seed: must be 0 or more");
   EXPECT_THROW(evaluate.Find("--nope"), std::out_of_range);
+  ImportOptions i;
+  JobOptions import;
+  DescribeImportOptions(i, import);
+  EXPECT_EQ(Refusal(import, "--intrinsics", "640,480"),
+            "--intrinsics: expected W,H,FX,FY,CX,CY (e.g. 640,480,525,525,319.5,239.5)");
+  DetectOptions d;
+  JobOptions detect;
+  DescribeDetectOptions(d, detect);
+  detect.Find("--detector").assign("pcl");
+  EXPECT_EQ(d.detector, DetectorKind::kPcl);
 }
 
 }  // namespace

@@ -12,7 +12,14 @@ tessera_add_qt_test(ui.Annotate tessera_annotate_test annotate_test.cc)
 target_compile_definitions(tessera_annotate_test PRIVATE TESSERA_CLI="$<TARGET_FILE:tessera>")
 add_dependencies(tessera_annotate_test tessera)
 tessera_add_qt_test(ui.RecordingBrowser tessera_browser_test browser_test.cc)
+target_compile_definitions(tessera_browser_test PRIVATE
+  TESSERA_TINY_PROJECT_DIR="${CMAKE_BINARY_DIR}/test_data/tiny_project")
+set_tests_properties(ui.RecordingBrowser PROPERTIES FIXTURES_REQUIRED tiny_project)
 tessera_add_qt_test(ui.Review tessera_review_test review_test.cc)
+tessera_add_qt_test(ui.Results tessera_results_test results_test.cc)
+target_compile_definitions(tessera_results_test PRIVATE
+  TESSERA_TINY_PROJECT_DIR="${CMAKE_BINARY_DIR}/test_data/tiny_project")
+set_tests_properties(ui.Results PROPERTIES FIXTURES_REQUIRED tiny_project)
 tessera_add_qt_test(ui.JobDialog tessera_job_dialog_test job_dialog_test.cc)
 target_compile_definitions(tessera_job_dialog_test PRIVATE TESSERA_CLI="$<TARGET_FILE:tessera>"
   TESSERA_TINY_PROJECT_DIR="${CMAKE_BINARY_DIR}/test_data/tiny_project")

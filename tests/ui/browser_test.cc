@@ -6,6 +6,7 @@
 
 #include "app/jobs/import_job.h"
 #include "app/jobs/render_frame_job.h"
+#include "app/jobs/train_job.h"
 #include "io/fixtures/fixture_recordings.h"
 #include "ui/main_window.h"
 
@@ -95,6 +96,50 @@ class BrowserTest : public QObject {
     QCOMPARE(tessera::DrawFrame(db, recording, frame, {tessera::DetectionSource::kGroundTruth})
                  .detections.size(),
              pictures.detections.size());
+  }
+
+  // Live classification: a model trained on the tiny fixture's dataset scores each person of the
+  // frame shown, as the core's Classifier scores the person's cut-out.
+  void classifiesEachPersonAsTheFrameIsShown() {
+    const std::filesystem::path tiny = TESSERA_TINY_PROJECT_DIR;
+    if (!std::filesystem::exists(tiny / "complete")) QFAIL("the tiny_project fixture did not run");
+    tessera::TrainJobOptions train;
+    train.dataset = tiny / "tiny.h5";
+    train.attribute = "long_sleeves";
+    train.out = dir_.filePath("long_sleeves.json").toStdString();
+    train.learner.boost.weak_count = 20;
+    train.data.cache_dir = dir_.filePath("cache").toStdString();
+    tessera::NullProgress progress;
+    tessera::RunTrain(train, progress);
+
+    tessera::ui::MainWindow window;
+    QVERIFY(window.OpenProject(QString::fromStdString(project_.string())));
+    window.ShowBrowser();
+    auto* browser = window.browser();
+    QVERIFY(!browser->scores()->isVisibleTo(browser));
+    QVERIFY(browser->LoadModels({QString::fromStdString(train.out.string())}));
+    QVERIFY(browser->scores()->isVisibleTo(browser));
+    const auto db =
+        tessera::ProjectDatabase::Open(project_, tessera::ProjectDatabase::Access::kRead);
+    const auto detections = db.Detections(db.FrameAt(1, 0).id);
+    QCOMPARE(browser->liveScores().size(), detections.size());
+    QCOMPARE(browser->scores()->count(), static_cast<int>(detections.size()));
+    tessera::LiveClassifier direct({train.out});
+    for (size_t k = 0; k < detections.size(); ++k) {
+      const auto crop = tessera::PersonCropCloud(db, 1, 0, detections[k].person_code);
+      QVERIFY(crop.has_value());
+      const auto expected = direct.Classify(crop->points);
+      QCOMPARE(browser->liveScores()[k].size(), size_t{1});
+      QVERIFY(std::abs(browser->liveScores()[k][0].score - expected[0].score) < 1e-9);
+      QVERIFY(browser->scores()->item(static_cast<int>(k))->text().contains("long_sleeves"));
+    }
+    browser->Step(1);  // the next frame is scored as it is shown
+    QCOMPARE(browser->liveScores().size(), db.Detections(db.FrameAt(1, 1).id).size());
+    QVERIFY(!browser->LoadModels({dir_.filePath("nope.json")}));
+    QVERIFY(browser->lastError().contains("nope.json"));
+    QVERIFY(browser->LoadModels({}));  // stops it
+    QVERIFY(!browser->scores()->isVisibleTo(browser));
+    QVERIFY(browser->liveScores().empty());
   }
 
   void theSourceChoiceFiltersTheBoxes() {

@@ -140,5 +140,16 @@ TEST(ParentVolumeEdges, TwelveEdgesOfBTurnedToTheLineOfSight) {
   EXPECT_FLOAT_EQ(max_z, 1.7f);
 }
 
+TEST(BoxEdges, TwelveEdgesOnTheBoxesFaces) {
+  const LineSet box = BoxEdges({-0.1f, 0.2f, 1.0f}, {0.1f, 0.5f, 1.3f}, cv::Scalar(1, 2, 3));
+  ASSERT_EQ(box.segments(), 12u);
+  for (size_t i = 0; i < box.xyz.size(); i += 3) {
+    EXPECT_TRUE(std::abs(std::abs(box.xyz[i]) - 0.1f) < 1e-6f);
+    EXPECT_TRUE(std::abs(box.xyz[i + 1] - 0.2f) < 1e-6f || std::abs(box.xyz[i + 1] - 0.5f) < 1e-6f);
+    EXPECT_TRUE(std::abs(box.xyz[i + 2] - 1.0f) < 1e-6f || std::abs(box.xyz[i + 2] - 1.3f) < 1e-6f);
+  }
+  EXPECT_EQ(box.rgb[2], 3);
+}
+
 }  // namespace
 }  // namespace tessera
