@@ -9,8 +9,12 @@ demo="$root/build/demo"
 for f in "$studio" "$demo/demo.db" "$demo/detect.db"; do
   [ -e "$f" ] || { echo "$f: missing (build and run scripts/demo.sh first)" >&2; exit 2; }
 done
+# ImageMagick is only for this script, so the project's install does not carry it.
+if ! command -v import >/dev/null && [ "$(id -u)" = 0 ]; then
+  apt-get install -y -q imagemagick >/dev/null
+fi
 command -v xvfb-run >/dev/null && command -v import >/dev/null ||
-  { echo "screenshots need xvfb-run and ImageMagick's import" >&2; exit 2; }
+  { echo "screenshots need xvfb-run and ImageMagick's import (apt-get install imagemagick)" >&2; exit 2; }
 shot() {  # shot NAME ARGS...: the screen after the Studio has opened with ARGS
   name=$1; shift
   xvfb-run -a -s "-screen 0 1280x760x24" sh -c '
