@@ -155,6 +155,7 @@ void RecordingBrowser::ShowFrame(int position) {
   try {
     DrawFrameOptions options;
     options.with_cloud = true;
+    options.with_crops = classifier_ != nullptr;
     if (sources_->currentData().isValid())
       options.source = static_cast<DetectionSource>(sources_->currentData().toInt());
     const FramePictures pictures = DrawFrame(session_.database(), recording_, frame, options);

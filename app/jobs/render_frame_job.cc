@@ -86,18 +86,19 @@ FrameCloud CropCloud(const PointCloud& crop, const std::vector<DetectionRow>& de
 // The world cloud with each point's person: the pixels each detection's cut-out keeps (where two
 // overlap, the later detection's).
 FrameCloud WorldCloud(const Frame& frame, const CameraToWorld& pose,
-                      const std::vector<DetectionRow>& detections) {
+                      const std::vector<DetectionRow>& detections, bool with_crops) {
   FrameCloud cloud;
   std::vector<int32_t> kept;
   cloud.points =
       FinitePoints(Transform(BackProject(frame.depth, frame.rgb, frame.intrinsics), pose), &kept);
   cv::Mat owner(frame.depth.size(), CV_16SC1, cv::Scalar(-1));
   for (size_t k = 0; k < detections.size(); ++k) {
-    PersonCutOut cut = CutOutPerson(frame.depth, frame.rgb, frame.mask, RegionOf(detections[k]),
-                                    frame.intrinsics, pose);
+    // Colours are only needed for the crops: the cloud has its own.
+    PersonCutOut cut = CutOutPerson(frame.depth, with_crops ? frame.rgb : cv::Mat(), frame.mask,
+                                    RegionOf(detections[k]), frame.intrinsics, pose);
     owner.setTo(cv::Scalar(static_cast<double>(k)), cut.pixels);
     cloud.colours.push_back(TrackColour(TrackKey(detections[k])));
-    cloud.crops.push_back(std::move(cut.crop));
+    if (with_crops) cloud.crops.push_back(std::move(cut.crop));
   }
   const auto* owners = owner.ptr<int16_t>();  // continuous: created here
   cloud.person.resize(kept.size());
@@ -162,7 +163,8 @@ FramePictures DrawFrame(const ProjectDatabase& db, const RecordingRow& recording
   const Frame decoded = LoadFrame(recording.Source(), entry);
   if (!decoded.rgb.empty()) out.rgb = RgbView(decoded.rgb, annotations);
   out.depth = DepthView(decoded.depth, annotations);
-  if (with_cloud) out.cloud = WorldCloud(decoded, *recording.camera_to_world, out.detections);
+  if (with_cloud)
+    out.cloud = WorldCloud(decoded, *recording.camera_to_world, out.detections, options.with_crops);
   return out;
 }
 

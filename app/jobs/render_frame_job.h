@@ -38,8 +38,8 @@ struct FrameCloud {
   PointCloud points;                // finite points, unorganized
   std::vector<int16_t> person;      // per point: an index into FramePictures::detections, or -1
   std::vector<cv::Scalar> colours;  // per detection: its track's colour, as in the pictures
-  // Per detection: the person's cut-out in the crop frame, with colours, as the export writes it
-  // (what the live classification scores).
+  // Per detection when asked (DrawFrameOptions::with_crops): the person's cut-out in the crop
+  // frame, with colours, as the export writes it (what the live classification scores).
   std::vector<PointCloud> crops;
   bool crop_frame = false;  // a pre-segmented crop: one person around the origin
 };
@@ -58,6 +58,8 @@ struct FramePictures {
 struct DrawFrameOptions {
   std::optional<DetectionSource> source;
   bool with_cloud = false;
+  bool with_crops =
+      false;  // with the cloud, also each person's coloured cut-out (FrameCloud::crops)
 };
 FramePictures DrawFrame(const ProjectDatabase& db, const RecordingRow& recording,
                         const FrameRow& frame, const DrawFrameOptions& options = {});
