@@ -121,32 +121,79 @@ __attribute__((target_clones("avx2", "default"))) void NearestOfBlocks(const cv:
   }
 }
 
-// The value std::nth_element would put at position n / 2 of values[0, n): the one of rank n / 2,
-// ties ranked by position. For windows of up to kSmall values every rank is counted against all
-// kSmall slots (the unused ones +inf) without a branch, so it runs on vectors: twice as fast as
-// nth_element on the hole fill's windows (docs/PERFORMANCE.md).
 constexpr size_t kSmall = 24;  // the default window (radius 2) without its missing centre
-// Inlined, so each version of FillHoles has its own.
-[[gnu::always_inline]] inline float Median(std::vector<float>& values, size_t n) {
-  if (n > kSmall) {
-    const auto middle = values.begin() + static_cast<std::ptrdiff_t>(n / 2);
-    std::nth_element(values.begin(), middle, values.begin() + static_cast<std::ptrdiff_t>(n));
-    return *middle;
+constexpr size_t kLanes = 8;   // windows sorted at once: one AVX2 register of floats
+
+// Batcher's odd-even merge sort as a list of compare-exchanges for kSmall values; comparators
+// that would touch positions past kSmall are left out (those would hold +inf and never move).
+struct SortNetwork {
+  std::vector<std::pair<uint8_t, uint8_t>> pairs;
+  SortNetwork() {
+    constexpr int n = static_cast<int>(kSmall);
+    for (int p = 1; p < n; p *= 2)
+      for (int k = p; k >= 1; k /= 2)
+        for (int j = k % p; j + k < n; j += 2 * k)
+          for (int i = 0; i < std::min(k, n - j - k); ++i)
+            if ((i + j) / (2 * p) == (i + j + k) / (2 * p))
+              pairs.emplace_back(static_cast<uint8_t>(i + j), static_cast<uint8_t>(i + j + k));
   }
-  float* a = values.data();
-  std::fill(a + n, a + kSmall, std::numeric_limits<float>::infinity());
-  const int half = static_cast<int>(n / 2);
-  float median = a[0];
-  for (size_t i = 0; i < n; ++i) {
-    const float x = a[i];
-    int less = 0, tied_before = 0;  // two sums: one condition would keep the loop off vectors
-    for (int j = 0; j < static_cast<int>(kSmall); ++j) {
-      less += a[j] < x ? 1 : 0;
-      tied_before += (a[j] == x && j < static_cast<int>(i)) ? 1 : 0;
+};
+
+// The medians of up to kLanes windows of at most kSmall values each, all sorted at once by one
+// network across the lanes, so every compare-exchange is one vector min and max: five times fewer
+// instructions a window than counting each value's rank (docs/PERFORMANCE.md). The value at
+// position n / 2 of the sorted window is the one std::nth_element puts there.
+class MedianBatch {
+ public:
+  bool Full() const { return used_ == kLanes; }
+  // A window of n <= kSmall values, padded with +inf.
+  void Add(size_t hole, const float* window, size_t n) {
+    for (size_t i = 0; i < kSmall; ++i) values_[i][used_] = i < n ? window[i] : kInf;
+    holes_[used_] = hole;
+    counts_[used_++] = n;
+  }
+  // Sorts every lane; Value(l, i) is then lane l's i-th smallest value.
+  [[gnu::always_inline]] inline void Sort(const SortNetwork& network) {
+    for (const auto& [a, b] : network.pairs) {
+      const Lanes x = values_[a], y = values_[b];
+      values_[a] = x < y ? x : y;
+      values_[b] = x < y ? y : x;
     }
-    median = less + tied_before == half ? x : median;
   }
-  return median;
+  size_t Used() const { return used_; }
+  size_t Hole(size_t l) const { return holes_[l]; }
+  size_t Count(size_t l) const { return counts_[l]; }
+  float Value(size_t l, size_t i) const { return values_[i][l]; }
+  void Clear() { used_ = 0; }
+
+ private:
+  static constexpr float kInf = std::numeric_limits<float>::infinity();
+  // GCC's vector type: a plain loop over the lanes stays scalar, as the compiler cannot rule out
+  // that the two rows of a compare-exchange are one.
+  using Lanes = float __attribute__((vector_size(kLanes * sizeof(float))));
+  Lanes values_[kSmall] = {};
+  size_t holes_[kLanes] = {};
+  size_t counts_[kLanes] = {};
+  size_t used_ = 0;
+};
+
+// The medians of a batch, kept where at least half the window lies within `spread` of it.
+[[gnu::always_inline]] inline void FlushBatch(MedianBatch& batch, const SortNetwork& network,
+                                              double spread, std::vector<size_t>& holes,
+                                              std::vector<float>& fill) {
+  batch.Sort(network);
+  for (size_t l = 0; l < batch.Used(); ++l) {
+    const size_t n = batch.Count(l);
+    const float median = batch.Value(l, n / 2);
+    const auto lo = static_cast<float>(static_cast<double>(median) - spread);
+    const auto hi = static_cast<float>(static_cast<double>(median) + spread);
+    size_t near = 0;
+    for (size_t i = 0; i < n; ++i) near += batch.Value(l, i) >= lo && batch.Value(l, i) <= hi;
+    if (2 * near < n) continue;
+    holes.push_back(batch.Hole(l));
+    fill.push_back(median);
+  }
+  batch.Clear();
 }
 
 // Counts of measured pixels over rectangles in O(1): a summed-area table.
@@ -251,11 +298,14 @@ __attribute__((target_clones("avx2", "default"))) void RemoveFlyingPixels(DepthG
 __attribute__((target_clones("avx2", "default"))) std::vector<size_t> FillHoles(DepthGrid& g,
                                                                                 int radius,
                                                                                 double spread) {
+  static const SortNetwork network;
   const Integral measured(g);
   std::vector<size_t> holes;
   std::vector<float> fill;
-  std::vector<float> around(
-      std::max(kSmall, static_cast<size_t>((2 * radius + 1) * (2 * radius + 1))));
+  // Windows of the default radius go through the network; wider ones through nth_element.
+  const bool batched = (2 * radius + 1) * (2 * radius + 1) <= static_cast<int>(kSmall) + 1;
+  MedianBatch batch;
+  std::vector<float> around(static_cast<size_t>((2 * radius + 1) * (2 * radius + 1)));
   for (int v = 0; v < g.height; ++v) {
     const int v0 = std::max(0, v - radius), v1 = std::min(g.height - 1, v + radius);
     for (int u = 0; u < g.width; ++u) {
@@ -275,7 +325,14 @@ __attribute__((target_clones("avx2", "default"))) std::vector<size_t> FillHoles(
           n += row[a] > 0.0f ? 1 : 0;
         }
       }
-      const float median = Median(around, n);
+      if (batched) {
+        batch.Add(g.Index(u, v), around.data(), n);
+        if (batch.Full()) FlushBatch(batch, network, spread, holes, fill);
+        continue;
+      }
+      const auto middle = around.begin() + static_cast<std::ptrdiff_t>(n / 2);
+      std::nth_element(around.begin(), middle, around.begin() + static_cast<std::ptrdiff_t>(n));
+      const float median = *middle;
       const auto lo = static_cast<float>(static_cast<double>(median) - spread);
       const auto hi = static_cast<float>(static_cast<double>(median) + spread);
       const size_t near = static_cast<size_t>(
@@ -286,6 +343,7 @@ __attribute__((target_clones("avx2", "default"))) std::vector<size_t> FillHoles(
       fill.push_back(median);
     }
   }
+  FlushBatch(batch, network, spread, holes, fill);
   for (size_t k = 0; k < holes.size(); ++k) g.range[holes[k]] = fill[k];
   return holes;
 }

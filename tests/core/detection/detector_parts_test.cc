@@ -6,7 +6,9 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <opencv2/core.hpp>
+#include <random>
 
+#include "core/detection/depth_grid.h"
 #include "core/detection/depth_slices.h"
 #include "core/detection/detector_model.h"
 #include "core/detection/fourier_features.h"
@@ -30,6 +32,63 @@ TEST(SignificantMinima, APlateauIsOneCutAtItsMiddle) {
   const std::vector<int> cuts = SignificantMinima(h, 0.6);
   ASSERT_EQ(cuts.size(), 1u);
   EXPECT_EQ(cuts[0], 3);
+}
+
+// FillHoles as depth_grid.h states the rule, written plainly: the median by nth_element.
+std::vector<std::pair<size_t, float>> PlainFill(const DepthGrid& g, int radius, double spread) {
+  std::vector<std::pair<size_t, float>> out;
+  auto measured = [&](int u, int v) { return g.range[g.Index(u, v)] > 0.0f; };
+  for (int v = 0; v < g.height; ++v) {
+    for (int u = 0; u < g.width; ++u) {
+      if (measured(u, v)) continue;
+      std::vector<float> around;
+      bool left = false, right = false, above = false, below = false;
+      for (int b = std::max(0, v - radius); b <= std::min(g.height - 1, v + radius); ++b) {
+        for (int a = std::max(0, u - radius); a <= std::min(g.width - 1, u + radius); ++a) {
+          if (!measured(a, b)) continue;
+          around.push_back(g.range[g.Index(a, b)]);
+          left |= a<u, right |= a> u, above |= b<v, below |= b> v;
+        }
+      }
+      if (!(left && right && above && below)) continue;
+      const auto middle = around.begin() + static_cast<std::ptrdiff_t>(around.size() / 2);
+      std::nth_element(around.begin(), middle, around.end());
+      const float median = *middle;
+      const double m = static_cast<double>(median);
+      const auto lo = static_cast<float>(m - spread), hi = static_cast<float>(m + spread);
+      const auto near =
+          std::count_if(around.begin(), around.end(), [&](float d) { return d >= lo && d <= hi; });
+      if (2 * static_cast<size_t>(near) >= around.size()) out.emplace_back(g.Index(u, v), median);
+    }
+  }
+  return out;
+}
+
+TEST(FillHoles, FillsWhatThePlainRuleFillsWithTheSameMedian) {
+  std::mt19937 random(7);
+  std::uniform_real_distribution<float> depth(1.0f, 1.3f);
+  std::uniform_int_distribution<int> coarse(0, 3);  // repeated depths: ties in the windows
+  for (const int radius : {1, 2, 3}) {
+    for (const double missing : {0.1, 0.4, 0.7}) {
+      DepthGrid g;
+      g.width = 37;
+      g.height = 23;
+      g.range.resize(static_cast<size_t>(g.width * g.height));
+      std::bernoulli_distribution hole(missing), tie(0.3);
+      for (float& r : g.range) {
+        r = tie(random) ? 1.0f + 0.1f * static_cast<float>(coarse(random)) : depth(random);
+        if (hole(random)) r = std::numeric_limits<float>::quiet_NaN();
+      }
+      const std::vector<std::pair<size_t, float>> want = PlainFill(g, radius, 0.1);
+      const std::vector<size_t> filled = FillHoles(g, radius, 0.1);
+      ASSERT_EQ(filled.size(), want.size()) << "radius " << radius << ", missing " << missing;
+      for (size_t k = 0; k < want.size(); ++k) {
+        EXPECT_EQ(filled[k], want[k].first);
+        EXPECT_EQ(g.range[want[k].first], want[k].second);
+      }
+      EXPECT_GT(filled.size(), 0u);
+    }
+  }
 }
 
 TEST(RunLength, RoundTripsRandomMasks) {
