@@ -19,14 +19,17 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <numbers>
 #include <random>
 #include <set>
 #include <sstream>
 
 #include "core/classifier/classifier.h"
+#include "core/classifier/srl_reference.h"
 #include "core/features/preprocess.h"
 #include "core/features/voxel_features.h"
+#include "io/files/srl_yaml_model.h"
 #include "io/pcl/pcd_file.h"
 
 namespace tessera {
@@ -195,11 +198,43 @@ void RegisterModelFile() {
   })->Unit(benchmark::kMicrosecond);
 }
 
+// The SRL authors' published models (docs/srl_models.md) on the real test cloud itself, by the
+// classifier (SrlScorer) and, as the peer, by the direct definition (SrlReferenceSum).
+void RegisterPublishedModels() {
+  const fs::path models = RealCloudPath().parent_path() / "models";
+  if (!fs::exists(RealCloudPath())) return;
+  const auto cloud = std::make_shared<PointCloud>(ReadPcd(RealCloudPath()));
+  for (const char* name : {"gender", "long-hair", "long-trousers"}) {
+    const fs::path file = models / (std::string(name) + ".yaml");
+    if (!fs::exists(file)) continue;
+    const AttributeModel model = ReadSrlYamlModel(file);
+    benchmark::RegisterBenchmark(("BM_ClassifyPublished/" + std::string(name)).c_str(),
+                                 [model, cloud](benchmark::State& state) {
+                                   Classifier classifier(model);
+                                   for (auto _ : state)
+                                     benchmark::DoNotOptimize(classifier.Classify(*cloud));
+                                   state.counters["clouds_per_s"] =
+                                       benchmark::Counter(static_cast<double>(state.iterations()),
+                                                          benchmark::Counter::kIsRate);
+                                 })
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(
+        ("BM_PublishedDirect/" + std::string(name)).c_str(),
+        [model, cloud](benchmark::State& state) {
+          for (auto _ : state) benchmark::DoNotOptimize(SrlReferenceSum(*model.reference, *cloud));
+          state.counters["clouds_per_s"] = benchmark::Counter(
+              static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+        })
+        ->Unit(benchmark::kMicrosecond);
+  }
+}
+
 }  // namespace
 }  // namespace tessera
 
 int main(int argc, char** argv) {
   try {
+    tessera::RegisterPublishedModels();
     tessera::RegisterModelFile();
   } catch (const std::exception& e) {
     std::cerr << "TESSERA_BENCH_MODEL: " << e.what() << "\n";

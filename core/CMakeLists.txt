@@ -37,7 +37,8 @@ install(TARGETS tessera_core EXPORT TesseraTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT tessera_sdk
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT tessera_sdk)
 foreach(header
-    classifier/classifier.h classifier/attribute_model.h boost/boost.h features/feature_matrix.h
+    classifier/classifier.h classifier/attribute_model.h classifier/srl_reference.h boost/boost.h
+    features/feature_matrix.h
     features/preprocess.h features/voxel_features.h tessellation/tessellation.h
     types/point_cloud.h types/voxel_bounds.h)
   get_filename_component(dir ${header} DIRECTORY)

@@ -72,6 +72,8 @@ const std::vector<CommandHelp>& CommandTable() {
        "tessera train --dataset demo.h5 --attribute long_hair --out long_hair.json"},
       {"classify", "classify person clouds with one or more model files",
        "tessera classify --model long_hair.json person.pcd --repeat 100"},
+      {"convert-model", "write an SRL reference model (OpenCV YAML) as a Tessera model file",
+       "tessera convert-model gender.yaml gender.json"},
       {"evaluate", "the paper's evaluation protocol on a dataset file, stored as an experiment",
        "tessera evaluate --dataset demo.h5 --grid demo --rounds 2"},
       {"experiments", "list the experiments stored in the project",

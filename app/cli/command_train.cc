@@ -137,11 +137,30 @@ void RegisterClassifyCommand(CLI::App& app, Context& context) {
   });
 }
 
+void RegisterConvertModelCommand(CLI::App& app, Context& context) {
+  auto* cmd = app.add_subcommand(
+      "convert-model",
+      "write a model file (e.g. an SRL reference implementation YAML) as a Tessera model file");
+  auto in = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  cmd->add_option("IN", *in, "model file: Tessera JSON or SRL reference YAML")->required();
+  cmd->add_option("OUT", *out, "Tessera model file to write (.json)")->required();
+  cmd->add_flag("-q,--quiet", context.quiet, "print nothing but errors");
+  cmd->callback([&context, in, out] {
+    const ConvertedModel c = ConvertModel(*in, *out);
+    if (context.quiet) return;
+    std::printf("%s: %s, %zu %s, %zu %s%s\n", out->c_str(), c.attribute.c_str(), c.volumes,
+                c.reference ? "volumes" : "voxels", c.weak, c.reference ? "trees" : "stumps",
+                c.reference ? " (the SRL reference's semantics)" : "");
+  });
+}
+
 }  // namespace
 
 void RegisterTrain(CLI::App& app, Context& context) {
   RegisterTrainCommand(app, context);
   RegisterClassifyCommand(app, context);
+  RegisterConvertModelCommand(app, context);
 }
 
 }  // namespace tessera::cli

@@ -174,4 +174,15 @@ std::vector<Classification> LiveClassifier::Classify(const PointCloud& crop) {
   return out;
 }
 
+ConvertedModel ConvertModel(const std::filesystem::path& in, const std::filesystem::path& out) {
+  const AttributeModel model = ReadModelFile(in);
+  WriteModelFile(out, model);
+  ConvertedModel c;
+  c.attribute = model.attribute;
+  c.reference = model.reference.has_value();
+  c.volumes = c.reference ? model.reference->volumes.size() : model.voxels.size();
+  c.weak = c.reference ? model.reference->trees.size() : model.stumps.size();
+  return c;
+}
+
 }  // namespace tessera

@@ -58,4 +58,14 @@ class LiveClassifier {
   std::vector<Classifier> classifiers_;
 };
 
+// `tessera convert-model`: a model file of any kind Tessera reads (an SRL reference YAML included,
+// docs/srl_models.md) written as a Tessera model file, atomically.
+struct ConvertedModel {
+  std::string attribute;
+  bool reference = false;  // the SRL reference's semantics
+  size_t volumes = 0;      // voxels or volumes
+  size_t weak = 0;         // stumps or trees
+};
+ConvertedModel ConvertModel(const std::filesystem::path& in, const std::filesystem::path& out);
+
 }  // namespace tessera

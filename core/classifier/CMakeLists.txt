@@ -7,6 +7,9 @@ target_sources(tessera_core PRIVATE
   model_from_json.cc
   point_binner.cc
   list_sums.cc
+  reference_model_json.cc
+  srl_reference.cc
+  srl_scorer.cc
   voxel_lookup.cc
 )
 target_link_libraries(tessera_core PRIVATE nlohmann_json::nlohmann_json)

@@ -152,7 +152,7 @@ AttributeModel MakeAttributeModel(const BoostModel& boost, const TessellationSet
 
 std::string ModelToJson(const AttributeModel& model) {
   try {
-    return ModelText(model);
+    return model.reference ? ReferenceModelText(model) : ModelText(model);
   } catch (const Json::exception& e) {  // e.g. an attribute name that is not UTF-8
     throw std::invalid_argument(std::string("ModelToJson: ") + e.what());
   }

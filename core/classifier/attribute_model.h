@@ -1,10 +1,12 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "core/boost/boost.h"
+#include "core/classifier/srl_reference.h"
 #include "core/features/feature_matrix.h"
 #include "core/tessellation/tessellation.h"
 #include "core/types/voxel_bounds.h"
@@ -14,6 +16,9 @@ namespace tessera {
 // A trained attribute classifier as stored in a model file (schemas/model.schema.json): the
 // preprocessing, only the voxels its stumps use, and the stumps in (voxel, feature) terms.
 inline constexpr int kModelSchemaVersion = 1;
+// A model with the SRL reference implementation's semantics (docs/srl_models.md,
+// docs/model_file.md).
+inline constexpr int kReferenceModelSchemaVersion = 2;
 
 struct ModelVoxel {
   VoxelBounds bounds;     // crop frame, metres, face semantics of core/types/voxel_bounds.h
@@ -40,6 +45,10 @@ struct AttributeModel {
   int min_points = kMinVoxelPoints;
   std::vector<ModelVoxel> voxels;
   std::vector<ModelStump> stumps;
+  // Set for a model of the SRL reference implementation (converted from its YAML): classified
+  // with that implementation's semantics, which the fields above do not describe; they are then
+  // empty.
+  std::optional<SrlModel> reference;
   // Provenance, free-form JSON object text: dataset file and hash, options, tool version, date,
   // backend, training counts.
   std::string provenance_json = "{}";

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -42,6 +43,10 @@ void CheckModel(const AttributeModel& m) {
 class Classifier::Impl {
  public:
   explicit Impl(AttributeModel model) : model_(std::move(model)) {
+    if (model_.reference) {
+      reference_.emplace(*model_.reference);
+      return;
+    }
     CheckModel(model_);
     CompileStumps();
   }
@@ -54,6 +59,11 @@ class Classifier::Impl {
     }
     if (crop.size() > std::numeric_limits<uint32_t>::max()) {
       throw std::invalid_argument("Classify: more than 2^32 points");
+    }
+    if (reference_) {
+      // The reference returns its sum as a float and labels by it (docs/srl_models.md).
+      const double sum = reference_->Sum(crop);
+      return {static_cast<double>(static_cast<float>(sum)), SrlLabel(sum)};
     }
     const ScaledCloudView view{crop.xyz.data(), crop.HasColour() ? crop.rgb.data() : nullptr,
                                ScaleFactor(crop, model_.preprocessing)};
@@ -103,6 +113,7 @@ class Classifier::Impl {
   }
 
   AttributeModel model_;
+  std::optional<SrlScorer> reference_;  // a model with the SRL reference's semantics
   std::vector<CompiledStump> stumps_;
   ModelFeatures features_;      // of the used voxels, with the features their stumps read
   std::vector<double> values_;  // kFeatureCount per used voxel

@@ -13,7 +13,7 @@
 namespace tessera {
 
 struct Classification {
-  double score = 0.0;  // Σ weight · output; > 0 means yes
+  double score = 0.0;  // Σ weight · output; > 0 means yes (a reference model's: >= 0)
   int label = 0;       // 1 yes, 0 no
 };
 

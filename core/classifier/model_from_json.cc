@@ -128,6 +128,22 @@ void ReadVoxelsAndStumps(const Json& root, AttributeModel& m) {
 
 AttributeModel ModelFromJson(std::string_view text) {
   const Json root = Parse(text);
+  const bool ours =
+      root.is_object() && root.contains("format") && root.at("format") == kModelFormat;
+  if (ours && root.contains("schema_version") && root.at("schema_version").is_number_integer() &&
+      root.at("schema_version") != kModelSchemaVersion &&
+      root.at("schema_version") != kReferenceModelSchemaVersion) {
+    throw std::invalid_argument("schema_version " + root.at("schema_version").dump() +
+                                " is not supported (this Tessera reads 1 and 2)");
+  }
+  if (ours && root.contains("schema_version") &&
+      root.at("schema_version") == kReferenceModelSchemaVersion) {
+    CheckFormatAndVersion(root, "model", kModelFormat, "schema_version",
+                          kReferenceModelSchemaVersion);
+    AttributeModel model;
+    ReadReferenceModel(root, model);
+    return model;
+  }
   CheckFormatAndVersion(root, "model", kModelFormat, "schema_version", kModelSchemaVersion);
   Object(root, "model",
          {"format", "schema_version", "attribute", "feature_set", "boost", "preprocessing",

@@ -3,5 +3,6 @@ target_sources(tessera_io PRIVATE
   model_file.cc
   output_file.cc
   recording_fingerprint.cc
+  srl_yaml_model.cc
   vote_csv.cc
 )

@@ -4,11 +4,15 @@
 
 #include "core/util/error.h"
 #include "io/files/output_file.h"
+#include "io/files/srl_yaml_model.h"
 
 namespace tessera {
 
 AttributeModel ReadModelFile(const std::filesystem::path& path) {
   const std::string text = ReadTextFile(path);
+  const std::string extension = path.extension().string();
+  if (LooksLikeOpenCvYaml(text) || extension == ".yaml" || extension == ".yml")
+    return ReadSrlYamlModel(path);
   try {
     return ModelFromJson(text);
   } catch (const std::invalid_argument& e) {

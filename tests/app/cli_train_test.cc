@@ -2,6 +2,7 @@
 // file, and their answers to bad input (one line, status 2, nothing written).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -189,6 +190,41 @@ TEST_F(CliTrain, EvaluateGivesTheSameNumbersWithOneOrTwoThreads) {
                                       "' threads2 --attribute long_sleeves");
   ASSERT_EQ(failures.status, 0) << failures.err;
   EXPECT_EQ(failures.out, failures2.out);
+}
+
+// The SRL authors' published model, as a user converts it and classifies with both files.
+TEST(CliConvertModel, ThePublishedModelClassifiesAlikeConvertedAndBadFilesChangeNothing) {
+  TESSERA_REQUIRE_REALDATA(models, "srl/models");
+  TESSERA_REQUIRE_REALDATA(cloud, "srl/test_cloud.pcd");
+  const TempDir dir;
+  const fs::path out = dir / "gender.json";
+  const CliRun convert = RunTessera("convert-model '" + (models / "gender.yaml").string() + "' '" +
+                                    out.string() + "'");
+  ASSERT_EQ(convert.status, 0) << convert.err;
+  EXPECT_NE(convert.out.find("81 volumes, 100 trees"), std::string::npos) << convert.out;
+  auto first_line = [&](const fs::path& model) {
+    const CliRun run =
+        RunTessera("classify --model '" + model.string() + "' '" + cloud.string() + "'");
+    EXPECT_EQ(run.status, 0) << run.err;
+    return run.out.substr(0, run.out.find('\n'));
+  };
+  const std::string yaml = first_line(models / "gender.yaml");
+  EXPECT_NE(yaml.find("gender +4.8967 yes"), std::string::npos) << yaml;
+  EXPECT_EQ(first_line(out), yaml);
+
+  const fs::path refused = dir / "jacket.json";
+  const CliRun jacket =
+      RunTessera("convert-model '" + (models / "jacket-not-a-model.yaml").string() + "' '" +
+                 refused.string() + "'");
+  EXPECT_EQ(jacket.status, 2);
+  EXPECT_NE(jacket.err.find("it is a CSV table"), std::string::npos) << jacket.err;
+  EXPECT_EQ(std::count(jacket.err.begin(), jacket.err.end(), '\n'), 1) << jacket.err;
+  EXPECT_FALSE(fs::exists(refused));
+  const std::string before = ReadFileBytes(out);
+  const CliRun missing =
+      RunTessera("convert-model '" + (dir / "none.yaml").string() + "' '" + out.string() + "'");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_EQ(ReadFileBytes(out), before);  // the existing output stays as it was
 }
 
 }  // namespace

@@ -41,6 +41,7 @@ tessera_add_test(core_boost_test
   LABELS core)
 tessera_add_test(core_classifier_test
   SOURCES classifier/attribute_model_test.cc classifier/classifier_test.cc
+    classifier/srl_reference_test.cc
   LIBS tessera_core
   LABELS core)
 tessera_add_test(core_evaluation_test

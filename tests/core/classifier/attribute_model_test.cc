@@ -216,8 +216,10 @@ TEST(AttributeModel, RefusesWhatIsNotAModelFile) {
   EXPECT_EQ(ErrorOf(R"({"format": "tessera-recording"})"),
             "format: expected tessera-attribute-model");
   EXPECT_EQ(ErrorOf("{}"), "format: expected tessera-attribute-model");
-  EXPECT_EQ(Damaged([](Json& j) { j["schema_version"] = 2; }),
-            "schema_version 2 is not supported (this Tessera reads 1)");
+  EXPECT_EQ(Damaged([](Json& j) { j["schema_version"] = 3; }),
+            "schema_version 3 is not supported (this Tessera reads 1 and 2)");
+  // Version 2 is the SRL reference's semantics (docs/model_file.md), with its own fields.
+  EXPECT_EQ(Damaged([](Json& j) { j["schema_version"] = 2; }), "model: missing field semantics");
   EXPECT_EQ(Damaged([](Json& j) { j["schema_version"] = "1"; }),
             "schema_version: expected an integer");
   EXPECT_EQ(Damaged([](Json& j) { j.erase("schema_version"); }),
