@@ -83,6 +83,87 @@ TEST(SrlScorer, GivesTheDirectSumOnRandomModelsAndClouds) {
   }
 }
 
+// Points on the 0.05 m lattice the random volumes' faces lie on, many of them repeated (ties in
+// the medians), with grey and coloured points; no z scaling, so z stays on the faces.
+PointCloud Lattice(uint32_t seed, size_t n) {
+  std::mt19937 random(seed);
+  std::uniform_int_distribution<int> across(0, 12), up(0, 34), byte(0, 255);
+  std::bernoulli_distribution grey(0.5);
+  PointCloud c;
+  for (size_t i = 0; i < n; ++i) {
+    c.xyz.insert(c.xyz.end(), {-0.3f + 0.05f * static_cast<float>(across(random)),
+                               -0.3f + 0.05f * static_cast<float>(across(random)),
+                               0.05f * static_cast<float>(up(random))});
+    const auto r = static_cast<uint8_t>(byte(random));
+    if (grey(random)) {
+      c.rgb.insert(c.rgb.end(), {r, r, r});
+    } else {
+      c.rgb.insert(c.rgb.end(),
+                   {r, static_cast<uint8_t>(byte(random)), static_cast<uint8_t>(byte(random))});
+    }
+  }
+  c.width = static_cast<int>(n);
+  c.height = 1;
+  return c;
+}
+
+// Volumes with faces on the lattice; each volume computes every feature, and each feature has a
+// tree whose threshold is the value the cloud gives.
+SrlModel LatticeModel(uint32_t seed, const PointCloud& cloud) {
+  std::mt19937 random(seed);
+  std::uniform_int_distribution<int> step(0, 6), height(0, 16);
+  SrlModel m;
+  for (int v = 0; v < 30; ++v) {
+    SrlVolume volume;
+    volume.x0 = -0.3f + 0.05f * static_cast<float>(step(random));
+    volume.y0 = -0.3f + 0.05f * static_cast<float>(step(random));
+    volume.z0 = 0.05f * static_cast<float>(height(random));
+    volume.x1 = volume.x0 + 0.1f + 0.05f * static_cast<float>(step(random));
+    volume.y1 = volume.y0 + 0.1f + 0.05f * static_cast<float>(step(random));
+    volume.z1 = volume.z0 + 0.2f + 0.1f * static_cast<float>(step(random));
+    volume.active = (1u << kSrlFeatureCount) - 1;
+    m.volumes.push_back(volume);
+  }
+  for (uint32_t v = 0; v < m.volumes.size(); ++v) {
+    const auto values = SrlVolumeFeatures(m, cloud, v);
+    for (int f = 0; f < kSrlFeatureCount; ++f) {
+      const double x = values[static_cast<size_t>(f)];
+      // Not the grey points' colour values, which are rounding noise about 0 in either way.
+      const bool noise = f >= 13 && std::abs(x) < 1e-6;
+      m.trees.push_back({v, f, std::isfinite(x) && !noise ? static_cast<float>(x) : 0.5f,
+                         -0.3 - 0.01 * f, 0.2 + 0.01 * v, (v + static_cast<uint32_t>(f)) % 2 == 0});
+    }
+  }
+  return m;
+}
+
+TEST(SrlScorer, GivesTheDirectSumForPointsOnTheFacesWithTiesAndGreyPoints) {
+  for (uint32_t seed = 1; seed <= 4; ++seed) {
+    const PointCloud cloud = Lattice(seed, 6000);
+    const SrlModel m = LatticeModel(seed, cloud);
+    SrlScorer scorer(m);
+    EXPECT_EQ(static_cast<float>(scorer.Sum(cloud)), static_cast<float>(SrlReferenceSum(m, cloud)))
+        << "model " << seed;
+    // Another cloud on the same lattice: the thresholds are no longer its values.
+    const PointCloud other = Lattice(seed + 100, 5000);
+    EXPECT_EQ(static_cast<float>(scorer.Sum(other)), static_cast<float>(SrlReferenceSum(m, other)))
+        << "model " << seed << ", other cloud";
+  }
+}
+
+TEST(SrlScorer, GreyPointsHaveFiniteColourDeviations) {
+  PointCloud cloud = Lattice(5, 2000);
+  for (size_t i = 0; i < cloud.size(); ++i)
+    cloud.rgb[3 * i + 1] = cloud.rgb[3 * i + 2] = cloud.rgb[3 * i];
+  SrlModel m;
+  m.volumes.push_back({-1, -1, 0, 1, 1, 2, (1u << 17) | (1u << 18)});
+  // A finite deviation goes left; a missing one would go right.
+  m.trees.push_back({0, 17, 1e6f, -1.0, 2.0, false});
+  m.trees.push_back({0, 18, 1e6f, -1.0, 2.0, false});
+  EXPECT_EQ(SrlReferenceSum(m, cloud), -2.0);
+  EXPECT_EQ(SrlScorer(m).Sum(cloud), -2.0);
+}
+
 SrlModel OneVolume(uint32_t active, int feature, double left, double right, bool missing_left) {
   SrlModel m;
   m.volumes.push_back({-1, -1, 0, 1, 1, 2, active});
