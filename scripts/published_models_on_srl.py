@@ -7,16 +7,22 @@ balanced accuracy (the mean of the two classes' recalls, for the unbalanced long
 share of each class caught. A synthetic person that a classifier trained on real people reads
 correctly looks real where it matters (docs/accuracy.md, Realism).
 
+With --trees it also compares, tree by tree, where the folder's clouds fall against each
+threshold with where the real training samples fell (the model file's sample counts of the two
+leaves): the features in which the synthetic people differ from the real ones.
+
 Usage: scripts/published_models_on_srl.py SRL_FOLDER [--tessera BIN] [--models DIR]
-                                          [--truth groundtruth_true.txt]
-Prints a Markdown table; exit 2 with one line on bad input.
+                                          [--truth groundtruth_true.txt] [--trees [N]]
+Prints Markdown tables; exit 2 with one line on bad input.
 """
 import argparse
 import json
 import os
 import re
+import statistics
 import subprocess
 import sys
+import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 MODELS = {"gender": "gender.yaml", "long_hair": "long-hair.yaml",
@@ -49,8 +55,8 @@ def read_truth(path):
     return truth
 
 
-def classify(tessera, models, folder):
-    command = [tessera, "classify", "--json"]
+def classify(tessera, models, folder, trees=False):
+    command = [tessera, "classify", "--json"] + (["--trees"] if trees else [])
     for file in MODELS.values():
         command += ["--model", os.path.join(models, file)]
     command.append(folder)
@@ -68,6 +74,9 @@ def main():
     parser.add_argument("--models", default=os.path.join(
         HERE, "..", "..", "shared", "realdata", "srl", "models"))
     parser.add_argument("--truth", help="labels file (default: the folder's groundtruth.txt)")
+    parser.add_argument("--trees", type=int, nargs="?", const=8, default=0,
+                        help="also compare each tree's split with the real training set's; "
+                             "list the N trees that differ most (default 8)")
     a = parser.parse_args()
     truth_path = a.truth or os.path.join(a.folder, "groundtruth.txt")
     if not os.path.isfile(truth_path):
@@ -78,7 +87,8 @@ def main():
     truth = read_truth(truth_path)
     # counts[attribute][sequence][true label] = [right, total]
     counts = {m: {} for m in MODELS}
-    for cloud in classify(a.tessera, a.models, a.folder):
+    clouds = classify(a.tessera, a.models, a.folder, a.trees > 0)
+    for cloud in clouds:
         match = CLOUD.search(cloud["source"])
         if not match:
             continue
@@ -104,6 +114,71 @@ def main():
             no = f"{100 * c[0][0] / c[0][1]:.1f}%" if c[0][1] else "-"
             print(f"| {attribute} | {sequence} | {total} | {100 * right / total:.1f}% | "
                   f"{100 * balanced:.1f}% | {yes} | {no} |")
+    if a.trees > 0:
+        compare_trees(a, clouds)
+
+
+def read_trees(tessera, models):
+    """Each model's trees and volumes, from its Tessera model file (convert-model)."""
+    out = {}
+    with tempfile.TemporaryDirectory() as folder:
+        for attribute, file in MODELS.items():
+            target = os.path.join(folder, attribute + ".json")
+            run = subprocess.run([tessera, "convert-model", "-q", os.path.join(models, file),
+                                  target], capture_output=True, text=True, check=False)
+            if run.returncode != 0:
+                fail(run.stderr.strip())
+            with open(target, encoding="utf-8") as f:
+                out[attribute] = json.load(f)
+    return out
+
+
+def compare_trees(a, clouds):
+    names = ["points", "sphericity", "flatness", "linearity", "std. dev.", "kurtosis",
+             "dev. from median", "residual planarity", "point ratio", "width (y)", "depth (x)",
+             "height (z)", "aspect x/y", "Y' sum", "Cb sum", "Cr sum", "Y' dev.", "Cb dev.",
+             "Cr dev."]
+    models = read_trees(a.tessera, a.models)
+    print()
+    print("| attribute | trees | mean gap, geometry | mean gap, colour | largest gap |")
+    print("|---|---|---|---|---|")
+    worst = []
+    for attribute, model in models.items():
+        values = [[] for _ in model["trees"]]
+        for cloud in clouds:
+            for result in cloud["results"]:
+                if result["attribute"] == attribute:
+                    for k, v in enumerate(result["trees"]):
+                        values[k].append(v)
+        gaps = {"geometry": [], "colour": []}
+        for k, tree in enumerate(model["trees"]):
+            left, right = tree["samples"]
+            real = left / (left + right)
+            missing_left = tree["missing"] == "left"
+            side = [(v <= tree["threshold"]) if v is not None else missing_left
+                    for v in values[k]]
+            synthetic = sum(side) / len(side)
+            group = "colour" if tree["feature"] >= 13 else "geometry"
+            gaps[group].append(abs(synthetic - real))
+            finite = [v for v in values[k] if v is not None]
+            worst.append((abs(synthetic - real), attribute, k, tree, real, synthetic,
+                          statistics.median(finite) if finite else None,
+                          model["volumes"][tree["volume"]]["bounds"]))
+        mean = {g: (sum(v) / len(v) if v else 0.0) for g, v in gaps.items()}
+        largest = max(gaps["geometry"] + gaps["colour"])
+        print(f"| {attribute} | {len(model['trees'])} | {100 * mean['geometry']:.1f} points "
+              f"({len(gaps['geometry'])}) | {100 * mean['colour']:.1f} points "
+              f"({len(gaps['colour'])}) | {100 * largest:.1f} points |")
+    print()
+    print("| attribute | tree | feature | volume x0 y0 z0 x1 y1 z1 | threshold | real <= | "
+          "synthetic <= | synthetic median |")
+    print("|---|---|---|---|---|---|---|---|")
+    for gap, attribute, k, tree, real, synthetic, median, bounds in sorted(
+            worst, key=lambda w: -w[0])[:a.trees]:
+        box = " ".join(f"{b:.2f}" for b in bounds)
+        med = f"{median:.4g}" if median is not None else "missing"
+        print(f"| {attribute} | {k} | {names[tree['feature']]} | {box} | "
+              f"{tree['threshold']:.4g} | {100 * real:.0f}% | {100 * synthetic:.0f}% | {med} |")
 
 
 if __name__ == "__main__":

@@ -1,4 +1,5 @@
 // train (one attribute classifier from a dataset file) and classify (person clouds with models).
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -68,6 +69,12 @@ nlohmann::json ClassifyJson(const ClassifyOptions& o, const ClassifyResult& r) {
                             {"score", c.results[m].score},
                             {"label", c.results[m].label}};
       if (c.truth[m] >= -2) one["dataset_label"] = c.truth[m];
+      if (!c.tree_values.empty()) {
+        nlohmann::json trees = nlohmann::json::array();
+        for (const double v : c.tree_values[m])  // null: missing
+          trees.push_back(std::isfinite(v) ? nlohmann::json(v) : nlohmann::json());
+        one["trees"] = trees;
+      }
       results.push_back(one);
     }
     nlohmann::json cloud = {{"source", c.source}, {"results", results}};
@@ -122,6 +129,8 @@ void RegisterClassifyCommand(CLI::App& app, Context& context) {
   cmd->add_option("--repeat", options->repeat,
                   "classify each cloud N times, recomputing everything (for timing)");
   cmd->add_option("--threads", options->threads, "classification threads (default 1)");
+  cmd->add_flag("--trees", options->trees,
+                "with --json, each tree's feature value (SRL reference models only)");
   cmd->add_flag("--json", context.json, "machine-readable output on stdout");
   cmd->add_flag("-q,--quiet", context.quiet, "print nothing but errors and results");
   cmd->callback([&context, options] {

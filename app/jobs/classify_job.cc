@@ -27,7 +27,7 @@ void AddPcdFolder(const std::filesystem::path& folder, std::vector<LoadedCloud>&
   }
   if (files.empty()) throw InputError(folder, "holds no .pcd file");
   std::sort(files.begin(), files.end());
-  for (const auto& file : files) out.push_back({{file.string(), "", {}, {}}, ReadPcd(file)});
+  for (const auto& file : files) out.push_back({{file.string(), "", {}, {}, {}}, ReadPcd(file)});
 }
 
 void AddDataset(const std::filesystem::path& file, const std::vector<std::string>& attributes,
@@ -46,8 +46,9 @@ void AddDataset(const std::filesystem::path& file, const std::vector<std::string
     std::vector<PointCloud> clouds = reader.Clouds(first, count);
     for (size_t k = 0; k < count; ++k) {
       const size_t row = first + k;
-      LoadedCloud loaded{{file.string() + "#" + std::to_string(row), c.samples[row].person, {}, {}},
-                         std::move(clouds[k])};
+      LoadedCloud loaded{
+          {file.string() + "#" + std::to_string(row), c.samples[row].person, {}, {}, {}},
+          std::move(clouds[k])};
       for (int a : attribute_index) {
         loaded.meta.truth.push_back(a < 0 ? kNoTruth
                                           : c.sample_labels[static_cast<size_t>(a)][row]);
@@ -69,7 +70,7 @@ std::vector<LoadedCloud> LoadInputs(const ClassifyOptions& options,
     } else if (input.extension() == ".h5" || input.extension() == ".hdf5") {
       AddDataset(input, attributes, clouds);
     } else {
-      clouds.push_back({{input.string(), "", {}, {}}, ReadPcd(input)});
+      clouds.push_back({{input.string(), "", {}, {}, {}}, ReadPcd(input)});
     }
   }
   for (LoadedCloud& c : clouds) {
@@ -112,6 +113,8 @@ ClassifyResult RunClassify(const ClassifyOptions& options, ProgressSink& progres
   for (const auto& path : options.models) {
     models.push_back(ReadModelFile(path));
     result.attributes.push_back(models.back().attribute);
+    if (options.trees && !models.back().reference)
+      throw InputError(path, "--trees needs a model with the SRL reference's semantics");
   }
   progress.Report("loading clouds", 0, 0);
   std::vector<LoadedCloud> clouds = LoadInputs(options, result.attributes);
@@ -151,7 +154,11 @@ ClassifyResult RunClassify(const ClassifyOptions& options, ProgressSink& progres
   result.classifications = passes * static_cast<int64_t>(models.size());
   result.clouds_per_second =
       result.seconds > 0.0 ? static_cast<double>(passes) / result.seconds : 0.0;
-  for (LoadedCloud& c : clouds) result.clouds.push_back(std::move(c.meta));
+  for (LoadedCloud& c : clouds) {
+    for (size_t m = 0; options.trees && m < models.size(); ++m)
+      c.meta.tree_values.push_back(SrlTreeValues(*models[m].reference, c.cloud));
+    result.clouds.push_back(std::move(c.meta));
+  }
   return result;
 }
 

@@ -18,6 +18,9 @@ struct ClassifyOptions {
   std::vector<std::filesystem::path> inputs;
   int repeat = 1;   // classify every cloud this many times, recomputing everything
   int threads = 1;  // classification threads (the timing is of this many)
+  // Also each tree's feature value, for models with the SRL reference's semantics: where the
+  // clouds lie against the thresholds the real training set was split at (docs/accuracy.md).
+  bool trees = false;
   void Check() const;
 };
 
@@ -25,7 +28,8 @@ struct ClassifiedCloud {
   std::string source;      // file path, or "<dataset>#<row>"
   std::string person;      // dataset samples: the person code
   std::vector<int> truth;  // per model: the dataset's label code for its attribute, or -3
-  std::vector<Classification> results;  // per model
+  std::vector<Classification> results;           // per model
+  std::vector<std::vector<double>> tree_values;  // per model, with `trees`; NaN = missing
 };
 
 struct ClassifyResult {

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "core/geometry/person_crop.h"
+#include "core/geometry/person_sample.h"
 #include "core/synth/population.h"
 #include "core/synth/synth_recording.h"
 #include "core/util/error.h"
@@ -28,8 +29,14 @@ namespace {
 constexpr uint64_t kPopulationSeed = 1;
 constexpr uint64_t kVotesSeed = 2;
 constexpr uint64_t kRecordingsSeed = 3;
-// SRL crops keep what a tracker's segmentation would: an arm's reach around the person.
-constexpr double kSrlCropRadius = 0.9;
+// SRL crops keep what the dataset's segmentation kept (docs/accuracy.md, Realism): an arm's reach
+// around the person, nothing below the floor, no mixed pixels.
+CutOutParams SrlCutOut() {
+  CutOutParams p;
+  p.floor_margin_m = 0.0;
+  p.keep_radius_m = 0.9;
+  return p;
+}
 
 fs::path PartialFolder(const fs::path& out) { return out.string() + ".partial"; }
 
@@ -96,10 +103,14 @@ void WriteSrlCrop(const synth::RecordingScene& scene, const synth::SynthFrame& f
   const PointCloud world = PersonPointsWorld(frame.depth, frame.rgb, frame.mask, 1,
                                              scene.Sensor().intrinsics, scene.CameraPose());
   if (world.size() == 0) return;
+  PersonRegion region;
+  region.mask_value = 1;
+  const PersonCutOut cut = CutOutPerson(frame.depth, frame.rgb, frame.mask, region,
+                                        scene.Sensor().intrinsics, scene.CameraPose(), SrlCutOut());
+  if (cut.crop.size() == 0) return;
   const int number = scene.Plan().persons[0] + 1;
   context.srl->AddCrop(
-      number, scene.Plan().srl_sequence, static_cast<int>(frame.index) + 1,
-      WithinRadius(ToCropFrame(world), kSrlCropRadius),
+      number, scene.Plan().srl_sequence, static_cast<int>(frame.index) + 1, cut.crop,
       PoseOf(frame.persons[0], scene, static_cast<int>(frame.index), MedianXY(world)));
   ++context.srl_clouds;
 }

@@ -23,9 +23,13 @@ Json VolumeJson(const SrlVolume& v) {
 }
 
 Json TreeJson(const SrlTree& t) {
-  return {{"volume", t.volume},       {"feature", t.feature},
-          {"threshold", t.threshold}, {"left", t.left},
-          {"right", t.right},         {"missing", t.missing_goes_left ? "left" : "right"}};
+  return {{"volume", t.volume},
+          {"feature", t.feature},
+          {"threshold", t.threshold},
+          {"left", t.left},
+          {"right", t.right},
+          {"missing", t.missing_goes_left ? "left" : "right"},
+          {"samples", {t.left_samples, t.right_samples}}};
 }
 
 template <typename Items, typename ToJson>
@@ -68,7 +72,7 @@ SrlVolume ReadVolume(const Json& v, const std::string& path) {
 }
 
 SrlTree ReadTree(const Json& v, const std::string& path, size_t volumes) {
-  Object(v, path, {"volume", "feature", "threshold", "left", "right", "missing"});
+  Object(v, path, {"volume", "feature", "threshold", "left", "right", "missing", "samples"});
   SrlTree t;
   t.volume = static_cast<uint32_t>(Index(v.at("volume"), path + ".volume", volumes, "volumes"));
   t.feature = static_cast<int>(Integer(v, path, "feature", 0, kSrlFeatureCount - 1));
@@ -78,6 +82,12 @@ SrlTree ReadTree(const Json& v, const std::string& path, size_t volumes) {
   const std::string missing = String(v, path, "missing");
   if (missing != "left" && missing != "right") Fail(path + ".missing", "expected left or right");
   t.missing_goes_left = missing == "left";
+  const Json& samples = v.at("samples");
+  if (!samples.is_array() || samples.size() != 2 || !samples[0].is_number_unsigned() ||
+      !samples[1].is_number_unsigned())
+    Fail(path + ".samples", "expected two counts");
+  t.left_samples = samples[0].get<int64_t>();
+  t.right_samples = samples[1].get<int64_t>();
   return t;
 }
 

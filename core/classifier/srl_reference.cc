@@ -224,18 +224,26 @@ std::array<double, kSrlFeatureCount> SrlVolumeFeatures(const SrlModel& m, const 
   return f;
 }
 
-double SrlReferenceSum(const SrlModel& m, const PointCloud& cloud) {
+std::vector<double> SrlTreeValues(const SrlModel& m, const PointCloud& cloud) {
   const PointCloud pre = SrlPreprocess(m, cloud);
   std::vector<std::array<double, kSrlFeatureCount>> features(m.volumes.size());
   std::vector<bool> done(m.volumes.size(), false);
-  double sum = 0.0;
+  std::vector<double> values;
+  values.reserve(m.trees.size());
   for (const SrlTree& t : m.trees) {
     if (!done[t.volume]) {
       features[t.volume] = SrlVolumeFeatures(m, pre, t.volume);
       done[t.volume] = true;
     }
-    sum += srl::TreeOutput(t, features[t.volume][static_cast<size_t>(t.feature)]);
+    values.push_back(features[t.volume][static_cast<size_t>(t.feature)]);
   }
+  return values;
+}
+
+double SrlReferenceSum(const SrlModel& m, const PointCloud& cloud) {
+  const std::vector<double> values = SrlTreeValues(m, cloud);
+  double sum = 0.0;
+  for (size_t i = 0; i < m.trees.size(); ++i) sum += srl::TreeOutput(m.trees[i], values[i]);
   return sum;
 }
 

@@ -34,6 +34,9 @@ struct SrlTree {
   float threshold = 0;
   double left = 0, right = 0;
   bool missing_goes_left = false;  // the left leaf had strictly more training samples
+  // The training samples that reached each leaf: how the real training set's values lay around
+  // the threshold (docs/accuracy.md, Realism).
+  int64_t left_samples = 0, right_samples = 0;
 };
 
 struct SrlModel {
@@ -62,6 +65,9 @@ std::array<double, kSrlFeatureCount> SrlVolumeFeatures(const SrlModel& model,
 // The reference's sum of the trees' outputs, in double, computed the direct way (every volume's
 // points by the box test): the definition SrlScorer is tested against.
 double SrlReferenceSum(const SrlModel& model, const PointCloud& cloud);
+
+// Each tree's feature value on the cloud (non-finite: missing), by the direct definition.
+std::vector<double> SrlTreeValues(const SrlModel& model, const PointCloud& cloud);
 
 // The sum fast: points binned once into the volumes' lists, moments per list. Falls back to
 // SrlReferenceSum where the shortcut does not apply (docs/srl_models.md, Speed). Not thread-safe.

@@ -13,6 +13,7 @@ namespace {
 
 struct Candidate {
   int u = 0, v = 0;
+  float depth = 0;
   Eigen::Vector3d world;
 };
 
@@ -38,7 +39,8 @@ std::vector<Candidate> Candidates(const cv::Mat& depth, const cv::Mat& mask,
   const Eigen::Matrix3d r = camera_to_world.topLeftCorner<3, 3>();
   const Eigen::Vector3d t = camera_to_world.topRightCorner<3, 1>();
   const bool by_silhouette = !region.silhouette.empty();
-  if (by_silhouette && (region.silhouette.size() != depth.size() || region.silhouette.type() != CV_8UC1))
+  if (by_silhouette &&
+      (region.silhouette.size() != depth.size() || region.silhouette.type() != CV_8UC1))
     throw std::invalid_argument("CutOutPerson: the silhouette is not a CV_8UC1 image of the frame");
   const uint16_t value = by_mask && !by_silhouette ? static_cast<uint16_t>(*region.mask_value) : 0;
   const double r2 = params.region_radius_m * params.region_radius_m;
@@ -61,10 +63,45 @@ std::vector<Candidate> Candidates(const cv::Mat& depth, const cv::Mat& mask,
         const Eigen::Vector2d d = world.head<2>() - region.centroid_world->head<2>();
         if (d.squaredNorm() > r2 || world.z() > top) continue;
       }
-      candidates.push_back({u, v, world});
+      candidates.push_back({u, v, z, world});
     }
   }
   return candidates;
+}
+
+// Drops the candidates whose depth lies beyond the sensor's noise of the median depth of the
+// candidates in the 5 x 5 window around them (CutOutParams::drop_mixed_pixels). Mixed pixels come
+// in runs along the silhouette's edge with similar depths, so they vouch for each other in a
+// neighbour count; the window's median is the body's.
+std::vector<Candidate> WithoutMixedPixels(std::vector<Candidate> candidates, bool drop) {
+  if (!drop || candidates.empty()) return candidates;
+  int u0 = candidates[0].u, v0 = candidates[0].v, u1 = u0, v1 = v0;
+  for (const Candidate& c : candidates) {
+    u0 = std::min(u0, c.u), v0 = std::min(v0, c.v), u1 = std::max(u1, c.u), v1 = std::max(v1, c.v);
+  }
+  constexpr int kRadius = 2;
+  // A border of NaN: every candidate has its whole window to look at.
+  cv::Mat depth(v1 - v0 + 1 + 2 * kRadius, u1 - u0 + 1 + 2 * kRadius, CV_32FC1,
+                cv::Scalar(std::nanf("")));
+  for (const Candidate& c : candidates)
+    depth.at<float>(c.v - v0 + kRadius, c.u - u0 + kRadius) = c.depth;
+  std::vector<Candidate> kept;
+  kept.reserve(candidates.size());
+  std::vector<float> window;
+  for (const Candidate& c : candidates) {
+    window.clear();
+    for (int dv = -kRadius; dv <= kRadius; ++dv) {
+      const float* row = depth.ptr<float>(c.v - v0 + kRadius + dv);
+      for (int du = -kRadius; du <= kRadius; ++du) {
+        const float z = row[c.u - u0 + kRadius + du];
+        if (z > 0.0f) window.push_back(z);
+      }
+    }
+    const auto middle = window.begin() + static_cast<std::ptrdiff_t>(window.size() / 2);
+    std::nth_element(window.begin(), middle, window.end());
+    if (std::abs(c.depth - *middle) <= 0.03f + 0.01f * c.depth * c.depth) kept.push_back(c);
+  }
+  return kept;
 }
 
 PixelBox BoundingBox(const std::vector<Candidate>& kept) {
@@ -88,7 +125,8 @@ PersonCutOut CutOutPerson(const cv::Mat& depth, const cv::Mat& rgb, const cv::Ma
   out.from_mask = UsesMask(mask, region);
   out.pixels = cv::Mat::zeros(depth.size(), CV_8UC1);
   std::vector<Candidate> candidates =
-      Candidates(depth, mask, region, intrinsics, camera_to_world, params);
+      WithoutMixedPixels(Candidates(depth, mask, region, intrinsics, camera_to_world, params),
+                         params.drop_mixed_pixels);
 
   PointCloud world;
   world.xyz.reserve(3 * candidates.size());

@@ -34,6 +34,11 @@ struct CutOutParams {
   // Then, as a tracker's segmentation: only points within this distance of the person's vertical
   // axis (median x/y) are kept; flying pixels of the silhouette reach far behind it.
   double keep_radius_m = 0.9;
+  // A time-of-flight sensor's mixed pixels at the silhouette's edge lie between the person and
+  // what is behind: a pixel is kept only when its depth lies within the sensor's noise (0.03 m +
+  // 0.01 m per square metre of depth) of the median depth of the person's pixels in the 5 x 5
+  // window around it, as real Kinect v2 pipelines filter them (docs/accuracy.md, Realism).
+  bool drop_mixed_pixels = true;
 };
 
 struct PersonCutOut {

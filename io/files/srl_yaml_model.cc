@@ -162,8 +162,9 @@ class Reader {
       t.threshold = Float(split, "le", where);
       t.left = Number(nodes[1], "value", where);
       t.right = Number(nodes[2], "value", where);
-      t.missing_goes_left =
-          Int(nodes[1], "sample_count", where) > Int(nodes[2], "sample_count", where);
+      t.left_samples = Int(nodes[1], "sample_count", where);
+      t.right_samples = Int(nodes[2], "sample_count", where);
+      t.missing_goes_left = t.left_samples > t.right_samples;
       m.trees.push_back(t);
     }
   }

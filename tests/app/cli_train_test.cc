@@ -212,6 +212,22 @@ TEST(CliConvertModel, ThePublishedModelClassifiesAlikeConvertedAndBadFilesChange
   EXPECT_NE(yaml.find("gender +4.8967 yes"), std::string::npos) << yaml;
   EXPECT_EQ(first_line(out), yaml);
 
+  // --trees: each tree's feature value, where the real training set was split (docs/accuracy.md).
+  const CliRun trees =
+      RunTessera("classify --json --trees --model '" + out.string() + "' '" + cloud.string() + "'");
+  ASSERT_EQ(trees.status, 0) << trees.err;
+  const json values = json::parse(trees.out)["clouds"][0]["results"][0]["trees"];
+  ASSERT_EQ(values.size(), 100u);
+  EXPECT_NEAR(values[1].get<double>(), -202.29955, 1e-4);  // tree 1: a Cr sum
+  const CliRun tessera_model =
+      RunTessera("classify --json --trees --model '" +
+                 SourcePath("examples/classify_pcd/example_model.json").string() + "' '" +
+                 cloud.string() + "'");
+  EXPECT_EQ(tessera_model.status, 2);
+  EXPECT_NE(tessera_model.err.find("--trees needs a model with the SRL reference"),
+            std::string::npos)
+      << tessera_model.err;
+
   const fs::path refused = dir / "jacket.json";
   const CliRun jacket =
       RunTessera("convert-model '" + (models / "jacket-not-a-model.yaml").string() + "' '" +

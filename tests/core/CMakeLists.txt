@@ -1,5 +1,6 @@
 tessera_add_test(core_geometry_test
   SOURCES geometry/backprojection_test.cc geometry/floor_fit_test.cc
+    geometry/person_sample_test.cc
   LIBS tessera_core
   LABELS core)
 tessera_add_test(core_render_test
