@@ -65,13 +65,17 @@ inline double UpperMedian(std::vector<float>& values) {
   return *middle;
 }
 
-// Full-range BT.601 without the +128 offset, on the 0..255 channels, evaluated left to right.
+// Full-range BT.601 without the +128 offset, on the 0..255 channels: rows Y', Cb, Cr, columns
+// R, G, B.
+inline constexpr double kYCbCr[3][3] = {
+    {0.299, 0.587, 0.114}, {-0.16874, -0.33126, 0.5}, {0.5, -0.41869, -0.08131}};
 struct YCbCr {
   double y, cb, cr;
 };
+// Evaluated left to right, as the reference does.
 inline YCbCr YCbCrOf(double r, double g, double b) {
-  return {0.299 * r + 0.587 * g + 0.114 * b, -0.16874 * r - 0.33126 * g + 0.5 * b,
-          0.5 * r - 0.41869 * g - 0.08131 * b};
+  auto row = [&](const double* w) { return w[0] * r + w[1] * g + w[2] * b; };
+  return {row(kYCbCr[0]), row(kYCbCr[1]), row(kYCbCr[2])};
 }
 // A cloud without colours has black points, as the reference's point type gives them.
 inline YCbCr YCbCrOf(const PointCloud& cloud, size_t i) {

@@ -44,10 +44,6 @@ constexpr uint32_t kPad = 8;
 // counter per list would make each point wait for the previous point's increment.
 constexpr uint32_t kWays = 4;
 
-// The coefficients of Y', Cb, Cr on R, G, B (docs/srl_models.md).
-constexpr double kYCbCr[3][3] = {
-    {0.299, 0.587, 0.114}, {-0.16874, -0.33126, 0.5}, {0.5, -0.41869, -0.08131}};
-
 // The sums of one list's points, or of a volume's lists.
 struct Moments {
   double s[3] = {0, 0, 0};
@@ -512,7 +508,7 @@ class SrlScorer::Impl {
       double sums[9];
       for (int k = 0; k < 9; ++k) sums[k] = static_cast<double>(m.rgb[k]);
       for (int c = 0; c < 3; ++c) {
-        const double* w = kYCbCr[c];
+        const double* w = srl::kYCbCr[c];
         const double s = w[0] * sums[0] + w[1] * sums[1] + w[2] * sums[2];
         set(static_cast<Feature>(static_cast<int>(Feature::kSumY) + c), s);
         if (!(a & kColourDevs)) continue;
