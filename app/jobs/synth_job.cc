@@ -9,7 +9,6 @@
 #include <set>
 #include <thread>
 
-#include "core/geometry/person_crop.h"
 #include "core/geometry/person_sample.h"
 #include "core/synth/population.h"
 #include "core/synth/synth_recording.h"
@@ -100,18 +99,15 @@ struct RenderContext {
 void WriteSrlCrop(const synth::RecordingScene& scene, const synth::SynthFrame& frame,
                   RenderContext& context) {
   if (!context.srl || scene.Plan().srl_sequence == 0 || frame.persons.empty()) return;
-  const PointCloud world = PersonPointsWorld(frame.depth, frame.rgb, frame.mask, 1,
-                                             scene.Sensor().intrinsics, scene.CameraPose());
-  if (world.size() == 0) return;
   PersonRegion region;
   region.mask_value = 1;
   const PersonCutOut cut = CutOutPerson(frame.depth, frame.rgb, frame.mask, region,
                                         scene.Sensor().intrinsics, scene.CameraPose(), SrlCutOut());
   if (cut.crop.size() == 0) return;
   const int number = scene.Plan().persons[0] + 1;
-  context.srl->AddCrop(
-      number, scene.Plan().srl_sequence, static_cast<int>(frame.index) + 1, cut.crop,
-      PoseOf(frame.persons[0], scene, static_cast<int>(frame.index), MedianXY(world)));
+  context.srl->AddCrop(number, scene.Plan().srl_sequence, static_cast<int>(frame.index) + 1,
+                       cut.crop,
+                       PoseOf(frame.persons[0], scene, static_cast<int>(frame.index), cut.axis));
   ++context.srl_clouds;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/classifier/point_lanes.h"
 #include "core/features/preprocess.h"
 #include "core/features/voxel_moments.h"
 #if defined(__SSE2__)
@@ -19,23 +20,10 @@ namespace {
 // v in [lo, hi], NaN going to lo (std::clamp lets NaN through); minss and maxss, no branch.
 float Clamp(float v, float lo, float hi) { return std::min(hi, std::max(lo, v)); }
 
-// The number of bits set in 0..15.
-constexpr int kBits[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
-
 // z if the point is finite, else NaN (0 · ±inf and 0 · NaN are NaN), without a branch.
 float ZIfFinite(const float* p) { return p[2] + (p[0] * 0.0f + p[1] * 0.0f + p[2] * 0.0f); }
 
 #if defined(__SSE2__)
-// Four points' coordinates from the 12 floats at p: x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3.
-[[gnu::always_inline]] inline void Transpose(const float* p, __m128& x, __m128& y, __m128& z) {
-  const __m128 a = _mm_loadu_ps(p), b = _mm_loadu_ps(p + 4), c = _mm_loadu_ps(p + 8);
-  const __m128 x2y2x3y3 = _mm_shuffle_ps(b, c, _MM_SHUFFLE(2, 1, 3, 2));
-  const __m128 y0z0y1z1 = _mm_shuffle_ps(a, b, _MM_SHUFFLE(1, 0, 2, 1));
-  x = _mm_shuffle_ps(a, x2y2x3y3, _MM_SHUFFLE(2, 0, 3, 0));
-  y = _mm_shuffle_ps(y0z0y1z1, x2y2x3y3, _MM_SHUFFLE(3, 1, 2, 0));
-  z = _mm_shuffle_ps(y0z0y1z1, c, _MM_SHUFFLE(3, 0, 3, 1));
-}
-
 // float(double(z) · factor) in each lane, as ScaleToHeight stores z.
 [[gnu::always_inline]] inline __m128 ScaleZ(__m128 z, __m128d f) {
   return _mm_movelh_ps(_mm_cvtpd_ps(_mm_mul_pd(_mm_cvtps_pd(z), f)),
@@ -57,7 +45,7 @@ double ScaleFactor(const PointCloud& crop, const PreprocessOptions& options) {
   __m128 tops = zero;
   for (; i + 4 <= n; i += 4) {
     __m128 x, y, z;
-    Transpose(xyz + 3 * i, x, y, z);
+    lanes::Transpose(xyz + 3 * i, x, y, z);
     const __m128 nan_if_not_finite =
         _mm_add_ps(_mm_add_ps(_mm_mul_ps(x, zero), _mm_mul_ps(y, zero)), _mm_mul_ps(z, zero));
     tops = _mm_max_ps(_mm_add_ps(z, nan_if_not_finite), tops);  // NaN first: gives tops
@@ -142,7 +130,7 @@ void PointBinner::BinOne(uint32_t i, const ScaledCloudView& cloud) {
 [[gnu::always_inline]] inline int PointBinner::BinFour(uint32_t i, const float* p,
                                                        const Lanes& lanes) const {
   __m128 v[3];
-  Transpose(p, v[0], v[1], v[2]);
+  lanes::Transpose(p, v[0], v[1], v[2]);
   v[2] = ScaleZ(v[2], lanes.z_factor);
   __m128 in = _mm_castsi128_ps(_mm_set1_epi32(-1));
 #pragma GCC unroll 3
@@ -156,7 +144,7 @@ void PointBinner::BinOne(uint32_t i, const ScaledCloudView& cloud) {
                      _mm_cvtps_epi32(_mm_mul_ps(v[a], lanes.grid_scale)));
   }
   lookup_.SetsOf(lanes.lookup, v[0], v[1], v[2], in, lanes.sets + i);
-  return kBits[_mm_movemask_ps(in)];
+  return static_cast<int>(lanes::kBits[_mm_movemask_ps(in)]);
 }
 #endif
 

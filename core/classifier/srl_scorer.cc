@@ -12,6 +12,7 @@
 #include <cstring>
 #include <optional>
 
+#include "core/classifier/point_lanes.h"
 #include "core/classifier/srl_reference.h"
 #include "core/classifier/srl_reference_detail.h"
 #include "core/classifier/voxel_lookup.h"
@@ -74,20 +75,7 @@ struct Moments {
   }
 };
 
-// The number of bits set in 0..15.
-constexpr uint32_t kBits[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
-
 #if defined(__SSE2__)
-// Four points' coordinates from the 12 floats at p: x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3.
-[[gnu::always_inline]] inline void Transpose(const float* p, __m128& x, __m128& y, __m128& z) {
-  const __m128 a = _mm_loadu_ps(p), b = _mm_loadu_ps(p + 4), c = _mm_loadu_ps(p + 8);
-  const __m128 x2y2x3y3 = _mm_shuffle_ps(b, c, _MM_SHUFFLE(2, 1, 3, 2));
-  const __m128 y0z0y1z1 = _mm_shuffle_ps(a, b, _MM_SHUFFLE(1, 0, 2, 1));
-  x = _mm_shuffle_ps(a, x2y2x3y3, _MM_SHUFFLE(2, 0, 3, 0));
-  y = _mm_shuffle_ps(y0z0y1z1, x2y2x3y3, _MM_SHUFFLE(3, 1, 2, 0));
-  z = _mm_shuffle_ps(y0z0y1z1, c, _MM_SHUFFLE(3, 0, 3, 1));
-}
-
 double Total(__m128d v) {
   alignas(16) double d[2];
   _mm_store_pd(d, v);
@@ -105,7 +93,7 @@ bool AllFinite(const float* xyz, size_t n, float& top) {
   __m128 ok = _mm_castsi128_ps(_mm_set1_epi32(-1)), tops = _mm_set1_ps(-kInf);
   for (; i + 4 <= n; i += 4) {
     __m128 x, y, z;
-    Transpose(xyz + 3 * i, x, y, z);
+    lanes::Transpose(xyz + 3 * i, x, y, z);
     // v * 0 is 0 for a finite v, NaN for infinity and NaN.
     ok = _mm_and_ps(ok, _mm_cmpeq_ps(_mm_mul_ps(x, zero), zero));
     ok = _mm_and_ps(ok, _mm_cmpeq_ps(_mm_mul_ps(y, zero), zero));
@@ -224,7 +212,7 @@ class SrlScorer::Impl {
                  top = _mm_set1_ps(top_), zero = _mm_setzero_ps(), factor = _mm_set1_ps(k);
     for (; i + 4 <= n; i += 4) {
       __m128 x, y, z;
-      Transpose(xyz + 3 * i, x, y, z);
+      lanes::Transpose(xyz + 3 * i, x, y, z);
       z = _mm_mul_ps(z, factor);
       const __m128 keep = _mm_and_ps(_mm_and_ps(_mm_cmple_ps(_mm_and_ps(x, magnitude), hd),
                                                 _mm_cmple_ps(_mm_and_ps(y, magnitude), hw)),
@@ -579,7 +567,7 @@ class SrlScorer::Impl {
           const int less = _mm_movemask_ps(_mm_cmplt_ps(values, low));
           const int in =
               _mm_movemask_ps(_mm_and_ps(_mm_cmpge_ps(values, low), _mm_cmple_ps(values, high)));
-          below += kBits[less];
+          below += lanes::kBits[less];
 #pragma GCC unroll 4
           for (int q = 0; q < 4; ++q) {
             kept[inside] = p[j + static_cast<uint32_t>(q)];

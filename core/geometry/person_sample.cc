@@ -136,6 +136,7 @@ PersonCutOut CutOutPerson(const cv::Mat& depth, const cv::Mat& rgb, const cv::Ma
                       static_cast<float>(c.world.z())});
   }
   const Eigen::Vector2d axis = MedianXY(world);
+  out.axis = axis;
   const double keep2 = params.keep_radius_m * params.keep_radius_m;
   std::vector<Candidate> kept;
   kept.reserve(candidates.size());

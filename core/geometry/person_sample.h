@@ -46,6 +46,8 @@ struct PersonCutOut {
   cv::Mat pixels;   // CV_8UC1 frame-sized, 255 = a pixel whose point is in `crop`
   bool from_mask = false;
   PixelBox box;  // the detection's box, else the kept pixels' bounding box
+  // World x/y of the person's vertical axis: the median of the points before the keep-radius cut.
+  Eigen::Vector2d axis = Eigen::Vector2d::Zero();
 };
 
 // Cuts the person out of a frame: by the region's silhouette when it has one, else by the

@@ -31,21 +31,29 @@ PointCloud Column(uint32_t seed, size_t n = 4000) {
   return c;
 }
 
+// A box on a 0.05 m lattice in x and y, its floor on a lattice of `z_step`, in the draws' order
+// of the models below.
+SrlVolume RandomBox(std::mt19937& random, float z_step) {
+  std::uniform_int_distribution<int> step(0, 6), height(0, 16);
+  SrlVolume volume;
+  volume.x0 = -0.3f + 0.05f * static_cast<float>(step(random));
+  volume.y0 = -0.3f + 0.05f * static_cast<float>(step(random));
+  volume.z0 = z_step * static_cast<float>(height(random));
+  volume.x1 = volume.x0 + 0.1f + 0.05f * static_cast<float>(step(random));
+  volume.y1 = volume.y0 + 0.1f + 0.05f * static_cast<float>(step(random));
+  volume.z1 = volume.z0 + 0.2f + 0.1f * static_cast<float>(step(random));
+  return volume;
+}
+
 // Volumes on a 0.1 m lattice and between it, every feature in some volume, trees with thresholds
 // near the values the column gives.
 SrlModel RandomModel(uint32_t seed) {
   std::mt19937 random(seed);
-  std::uniform_int_distribution<int> step(0, 6), height(0, 16), feature(0, kSrlFeatureCount - 1);
+  std::uniform_int_distribution<int> feature(0, kSrlFeatureCount - 1);
   SrlModel m;
   m.scale_z_to = 1.8f;
   for (int v = 0; v < 40; ++v) {
-    SrlVolume volume;
-    volume.x0 = -0.3f + 0.05f * static_cast<float>(step(random));
-    volume.y0 = -0.3f + 0.05f * static_cast<float>(step(random));
-    volume.z0 = 0.1f * static_cast<float>(height(random));
-    volume.x1 = volume.x0 + 0.1f + 0.05f * static_cast<float>(step(random));
-    volume.y1 = volume.y0 + 0.1f + 0.05f * static_cast<float>(step(random));
-    volume.z1 = volume.z0 + 0.2f + 0.1f * static_cast<float>(step(random));
+    SrlVolume volume = RandomBox(random, 0.1f);
     volume.active = (1u << feature(random)) | (1u << (v % kSrlFeatureCount));
     m.volumes.push_back(volume);
   }
@@ -111,16 +119,9 @@ PointCloud Lattice(uint32_t seed, size_t n) {
 // tree whose threshold is the value the cloud gives.
 SrlModel LatticeModel(uint32_t seed, const PointCloud& cloud) {
   std::mt19937 random(seed);
-  std::uniform_int_distribution<int> step(0, 6), height(0, 16);
   SrlModel m;
   for (int v = 0; v < 30; ++v) {
-    SrlVolume volume;
-    volume.x0 = -0.3f + 0.05f * static_cast<float>(step(random));
-    volume.y0 = -0.3f + 0.05f * static_cast<float>(step(random));
-    volume.z0 = 0.05f * static_cast<float>(height(random));
-    volume.x1 = volume.x0 + 0.1f + 0.05f * static_cast<float>(step(random));
-    volume.y1 = volume.y0 + 0.1f + 0.05f * static_cast<float>(step(random));
-    volume.z1 = volume.z0 + 0.2f + 0.1f * static_cast<float>(step(random));
+    SrlVolume volume = RandomBox(random, 0.05f);
     volume.active = (1u << kSrlFeatureCount) - 1;
     m.volumes.push_back(volume);
   }
