@@ -177,8 +177,9 @@ void AddArms(const PersonSpec& person, const Dims& d, const Skeleton& s, Primiti
   const Appearance& a = person.appearance;
   const double arm = d.upper_arm + d.forearm;
   const bool outer = a.outer_layer != OuterLayer::kNone;
-  // Outer layers have long sleeves whatever the shirt underneath; their cuffs end at the wrist.
-  const double cover = outer ? arm + 1.0 : std::clamp(a.sleeve_length, 0.0, 1.0) * arm;
+  // The outermost layer's sleeves are the ones seen (docs/accuracy.md, Sleeves between elbow and
+  // wrist): a jacket's pushed-up sleeves show the forearm as a shirt's do.
+  const double cover = std::clamp(a.sleeve_length, 0.0, 1.0) * arm;
   const Material cloth = outer ? OuterMaterial(a) : a.top;
   // An outer sleeve stands off the shirt's sleeve as the outer layer does off the shirt.
   const double sleeve = std::max(a.top_ease - kSleeveUnderEase, 0.003);

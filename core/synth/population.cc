@@ -434,8 +434,14 @@ void DrawFits(Appearance& a, Rng& rng) {
 void DressLayers(Appearance& a, int long_sleeves, int jacket, const Ambiguity& amb,
                  std::set<std::string>& ambiguous, Rng& rng) {
   // A jacket without long sleeves (two SRL persons) is a gilet or one with the sleeves pushed up:
-  // sleeve_length applies to the outermost layer.
-  a.sleeve_length = long_sleeves ? 1.0 : rng.Uniform(0.15, 0.35);
+  // sleeve_length applies to the outermost layer. Where sleeves end between elbow and wrist the
+  // forearm shows either way (docs/accuracy.md, Sleeves between elbow and wrist).
+  if (rng.Bernoulli(amb.three_quarter_sleeves)) {
+    a.sleeve_length = long_sleeves ? rng.Uniform(0.6, 0.8) : rng.Uniform(0.45, 0.6);
+    ambiguous.insert("long_sleeves");
+  } else {
+    a.sleeve_length = long_sleeves ? 1.0 : rng.Uniform(0.15, 0.35);
+  }
   if (jacket) {
     a.outer_layer = OuterLayer::kJacket;
     DrawJacketCut(a, rng);

@@ -35,10 +35,14 @@ struct Anthropometry {
 };
 
 // How often the cases that annotators read either way occur (per person with the attribute drawn
-// either way): medium-length hair, 3/4 trousers, a cardigan instead of a jacket.
+// either way): medium-length hair, 3/4 trousers, 3/4 or pushed-up sleeves, a cardigan instead of a
+// jacket.
 struct Ambiguity {
   double medium_hair = 0.12;
   double three_quarter_trousers = 0.08;
+  // Sleeves ending between the elbow and the wrist: 3/4 sleeves or long ones rolled or pushed up
+  // (label 1, 0.6-0.8 of the arm), elbow-length ones (label 0, 0.45-0.6).
+  double three_quarter_sleeves = 0.10;
   double cardigan = 0.10;
   // Added: share of women without long trousers who wear an ankle-length skirt (label 0, legs
   // covered like the positive class).

@@ -235,9 +235,11 @@ void ReadAnthropometry(const Section& population, synth::PopulationOptions& p) {
 void ReadAmbiguity(const Section& population, synth::Ambiguity& a) {
   if (!population.Has("ambiguity")) return;
   const Section s = population.Object(
-      "ambiguity", {"medium_hair", "three_quarter_trousers", "cardigan", "long_skirt"});
+      "ambiguity",
+      {"medium_hair", "three_quarter_trousers", "three_quarter_sleeves", "cardigan", "long_skirt"});
   s.ReadProbability("medium_hair", a.medium_hair);
   s.ReadProbability("three_quarter_trousers", a.three_quarter_trousers);
+  s.ReadProbability("three_quarter_sleeves", a.three_quarter_sleeves);
   s.ReadProbability("cardigan", a.cardigan);
   s.ReadProbability("long_skirt", a.long_skirt);
 }

@@ -153,6 +153,25 @@ TEST(Body, ShortSleevesShowSkinOnTheForearms) {
   EXPECT_EQ(three_quarter.second, 2);
 }
 
+// A jacket's pushed-up sleeves leave the forearm bare as a shirt's do (docs/accuracy.md, Sleeves
+// between elbow and wrist).
+TEST(Body, AJacketsPushedUpSleevesShowTheForearm) {
+  PersonSpec p = Person(Sex::kMale);
+  p.appearance.outer_layer = OuterLayer::kJacket;
+  const auto forearm = [&](double sleeve) {
+    p.appearance.sleeve_length = sleeve;
+    int skin = 0, jacket = 0;
+    for (const Primitive& q : BuildBody(p, BodyPose{}, 1).primitives) {
+      if (q.part != Part::kForearm) continue;
+      skin += SameColour(q.material, p.appearance.skin);
+      jacket += SameColour(q.material, p.appearance.outer);
+    }
+    return std::make_pair(skin, jacket);
+  };
+  EXPECT_EQ(forearm(1.0), std::make_pair(0, 2));
+  EXPECT_EQ(forearm(0.7), std::make_pair(2, 2));
+}
+
 TEST(Body, ShortsShowSkinOnTheShinsAndSkirtsAreGarments) {
   PersonSpec p = Person(Sex::kFemale);
   p.appearance.lower = LowerGarment::kShorts;

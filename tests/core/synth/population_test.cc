@@ -243,9 +243,13 @@ void ExpectHairMatches(const PersonSpec& p) {
 
 void ExpectClothesMatch(const PersonSpec& p) {
   const Appearance& a = p.appearance;
-  EXPECT_EQ(p.attributes.at("long_sleeves") == 1, a.sleeve_length == 1.0) << p.code;
-  if (!p.attributes.at("long_sleeves")) {
-    EXPECT_LE(a.sleeve_length, 0.35);
+  // Sleeves ending between elbow and wrist are the ambiguous ones, on either side of 0.6 by label.
+  const bool sleeves_ambiguous = p.ambiguous.count("long_sleeves") > 0;
+  EXPECT_EQ(sleeves_ambiguous, a.sleeve_length >= 0.45 && a.sleeve_length < 1.0) << p.code;
+  if (p.attributes.at("long_sleeves")) {
+    EXPECT_GE(a.sleeve_length, 0.6) << p.code;
+  } else {
+    EXPECT_LE(a.sleeve_length, 0.6) << p.code;
   }
   const bool trousers_ambiguous = p.ambiguous.count("long_trousers") > 0;
   switch (a.lower) {
@@ -294,10 +298,11 @@ TEST(Population, AppearanceMatchesTheTruth) {
 TEST(Population, AmbiguousCasesOccurAtTheConfiguredRates) {
   const auto persons = DrawPopulation(SrlOptions(8000, 8000), 23);
   const double n = static_cast<double>(persons.size());
-  double medium = 0, three_quarter = 0, cardigan = 0, eligible = 0;
+  double medium = 0, three_quarter = 0, sleeves = 0, cardigan = 0, eligible = 0;
   for (const auto& p : persons) {
     medium += p.appearance.hair_style == HairStyle::kMedium;
     three_quarter += p.appearance.lower == LowerGarment::kThreeQuarterTrousers;
+    sleeves += p.ambiguous.count("long_sleeves") > 0;
     if (!p.attributes.at("jacket") && p.attributes.at("long_sleeves")) {
       ++eligible;
       cardigan += p.appearance.outer_layer == OuterLayer::kCardigan;
@@ -305,6 +310,7 @@ TEST(Population, AmbiguousCasesOccurAtTheConfiguredRates) {
   }
   EXPECT_NEAR(medium / n, 0.12, 3 * std::sqrt(0.12 * 0.88 / n));
   EXPECT_NEAR(three_quarter / n, 0.08, 3 * std::sqrt(0.08 * 0.92 / n));
+  EXPECT_NEAR(sleeves / n, 0.10, 3 * std::sqrt(0.10 * 0.90 / n));
   EXPECT_NEAR(cardigan / eligible, 0.10, 3 * std::sqrt(0.10 * 0.90 / eligible));
 }
 
