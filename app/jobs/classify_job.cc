@@ -20,6 +20,17 @@ struct LoadedCloud {
   PointCloud cloud;
 };
 
+// Records are filled member by member, never braced around a call that can throw: GCC 12 destroys
+// a nested aggregate member twice when a later initializer throws, which turned every unreadable
+// PCD behind a path of 16 characters or more into a double free (docs/reliability.md, Aggregates
+// and exceptions).
+LoadedCloud ReadPcdInput(const std::filesystem::path& file) {
+  LoadedCloud loaded;
+  loaded.cloud = ReadPcd(file);
+  loaded.meta.source = file.string();
+  return loaded;
+}
+
 void AddPcdFolder(const std::filesystem::path& folder, std::vector<LoadedCloud>& out) {
   std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(folder)) {
@@ -27,7 +38,7 @@ void AddPcdFolder(const std::filesystem::path& folder, std::vector<LoadedCloud>&
   }
   if (files.empty()) throw InputError(folder, "holds no .pcd file");
   std::sort(files.begin(), files.end());
-  for (const auto& file : files) out.push_back({{file.string(), "", {}, {}, {}}, ReadPcd(file)});
+  for (const auto& file : files) out.push_back(ReadPcdInput(file));
 }
 
 void AddDataset(const std::filesystem::path& file, const std::vector<std::string>& attributes,
@@ -46,9 +57,10 @@ void AddDataset(const std::filesystem::path& file, const std::vector<std::string
     std::vector<PointCloud> clouds = reader.Clouds(first, count);
     for (size_t k = 0; k < count; ++k) {
       const size_t row = first + k;
-      LoadedCloud loaded{
-          {file.string() + "#" + std::to_string(row), c.samples[row].person, {}, {}, {}},
-          std::move(clouds[k])};
+      LoadedCloud loaded;
+      loaded.meta.source = file.string() + "#" + std::to_string(row);
+      loaded.meta.person = c.samples[row].person;
+      loaded.cloud = std::move(clouds[k]);
       for (int a : attribute_index) {
         loaded.meta.truth.push_back(a < 0 ? kNoTruth
                                           : c.sample_labels[static_cast<size_t>(a)][row]);
@@ -67,10 +79,14 @@ std::vector<LoadedCloud> LoadInputs(const ClassifyOptions& options,
       AddPcdFolder(input, clouds);
     } else if (!std::filesystem::exists(input, error)) {
       throw InputError(input, "no such file or folder");
+    } else if (input.extension() == ".json" || input.extension() == ".yaml" ||
+               input.extension() == ".yml") {
+      // What `--model A.json B.json` gives: CLI11 takes one value per --model.
+      throw InputError(input, "is a model file, not a cloud: give each model its own --model");
     } else if (input.extension() == ".h5" || input.extension() == ".hdf5") {
       AddDataset(input, attributes, clouds);
     } else {
-      clouds.push_back({{input.string(), "", {}, {}, {}}, ReadPcd(input)});
+      clouds.push_back(ReadPcdInput(input));
     }
   }
   for (LoadedCloud& c : clouds) {

@@ -128,6 +128,23 @@ TEST_F(CliTrain, ClassifyRefusesDamagedModelsAndMissingInputs) {
   ExpectInputError(
       RunTessera("classify --model '" + good.string() + "' '" + (dir_ / "none.pcd").string() + "'"),
       "none.pcd");
+  // An unreadable cloud behind a path of 16 characters or more once aborted with a double free
+  // (docs/reliability.md, Aggregates and exceptions); as a file and inside a folder.
+  const fs::path folder = dir_ / "clouds_with_a_long_name";
+  fs::create_directories(folder);
+  const fs::path truncated = folder / "abcdefghijkl.pcd";
+  WriteFileBytes(truncated,
+                 "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 10\n"
+                 "HEIGHT 1\nPOINTS 10\nDATA binary\n");
+  for (const fs::path& input : {truncated, folder}) {
+    ExpectInputError(
+        RunTessera("classify --model '" + good.string() + "' '" + input.string() + "'"),
+        "abcdefghijkl.pcd");
+  }
+  // A second model after one --model is an input, and is named as the model it is.
+  ExpectInputError(RunTessera("classify --model '" + good.string() + "' '" + good.string() + "' '" +
+                              truncated.string() + "'"),
+                   "give each model its own --model");
 }
 
 TEST_F(CliTrain, EvaluateStoresAnExperimentWithPredictions) {
