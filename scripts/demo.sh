@@ -26,7 +26,7 @@ mkdir -p "$out"
 "$tessera" --version
 "$tessera" synth --config sample_data/demo.json --out "$out/synth"
 "$tessera" init "$out/demo.db"
-"$tessera" import --project "$out/demo.db" -q "$out"/synth/recordings/*
+"$tessera" import --project "$out/demo.db" -q "$out/synth"
 "$tessera" votes import --project "$out/demo.db" "$out/synth/votes.csv"
 "$tessera" info --project "$out/demo.db"
 "$tessera" labels --project "$out/demo.db"
@@ -51,7 +51,7 @@ done
 # The person detector (docs/detection.md).
 "$tessera" synth --config sample_data/detect.json --out "$out/detect_synth"
 "$tessera" init "$out/detect.db"
-"$tessera" import --project "$out/detect.db" -q "$out"/detect_synth/recordings/*
+"$tessera" import --project "$out/detect.db" -q "$out/detect_synth"
 "$tessera" train-detector --project "$out/detect.db" --out "$out/detector.json"
 "$tessera" evaluate-detector --project "$out/detect.db"
 "$tessera" detect --project "$out/detect.db" --model "$out/detector.json" | tail -1

@@ -99,6 +99,17 @@ ImportedRecording Summarise(const fs::path& path, const PreparedRecording& r) {
   return out;
 }
 
+// A folder that holds recordings rather than being one stands for them (RecordingsIn); with
+// --format the user has said what each path is, so paths are taken as given.
+std::vector<fs::path> RecordingPaths(const ImportOptions& options) {
+  if (options.format) return options.paths;
+  std::vector<fs::path> paths;
+  for (const auto& path : options.paths) {
+    for (auto& found : RecordingsIn(path)) paths.push_back(std::move(found));
+  }
+  return paths;
+}
+
 }  // namespace
 
 void ImportOptions::Check() const {
@@ -120,10 +131,9 @@ void ImportOptions::Check() const {
 ImportResult RunImport(const ImportOptions& options, ProgressSink& progress, std::stop_token stop) {
   options.Check();
   ProjectDatabase db = ProjectDatabase::Open(options.project, ProjectDatabase::Access::kWrite);
+  const std::vector<fs::path> paths = RecordingPaths(options);
   std::vector<PreparedRecording> prepared;
-  for (const auto& path : options.paths) {
-    prepared.push_back(Prepare(path, options, db, progress, stop));
-  }
+  for (const auto& path : paths) prepared.push_back(Prepare(path, options, db, progress, stop));
   // One transaction for the whole command: a conflict found while writing the second recording
   // (a person code taken by another dataset) leaves the first unwritten too.
   ImportResult result;
@@ -131,7 +141,7 @@ ImportResult RunImport(const ImportOptions& options, ProgressSink& progress, std
   std::vector<size_t> rows_written;
   std::map<std::string, size_t> row_of;  // fingerprint -> the row that writes it
   for (size_t i = 0; i < prepared.size(); ++i) {
-    result.recordings.push_back(Summarise(options.paths[i], prepared[i]));
+    result.recordings.push_back(Summarise(paths[i], prepared[i]));
     if (prepared[i].existing_id) continue;
     // The same content named twice in one call is imported once.
     if (!row_of.emplace(prepared[i].import.fingerprint, i).second) {

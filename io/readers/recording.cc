@@ -1,5 +1,6 @@
 #include "io/readers/recording.h"
 
+#include <algorithm>
 #include <array>
 #include <string_view>
 #include <utility>
@@ -66,8 +67,7 @@ PcdFolderContents ScanTopLevel(const fs::path& folder) {
   return contents;
 }
 
-RecordingFormat DetectFolderFormat(const fs::path& folder) {
-  if (fs::is_empty(folder)) throw InputError(folder, "the folder is empty");
+std::optional<RecordingFormat> FolderFormat(const fs::path& folder) {
   // Order matters: TUM folders carry a groundtruth.txt (the camera trajectory) too.
   if (fs::exists(folder / "recording.json")) return RecordingFormat::kTessera;
   if (fs::exists(folder / "rgb.txt") && fs::exists(folder / "depth.txt")) {
@@ -79,7 +79,25 @@ RecordingFormat DetectFolderFormat(const fs::path& folder) {
   // A grabber folder may hold TIFF pairs only; a plain PCD folder may have an XML beside a cloud.
   if (contents.grabber_names) return RecordingFormat::kGrabber;
   if (contents.pcd_files > 0) return RecordingFormat::kPcd;
+  return std::nullopt;
+}
+
+RecordingFormat DetectFolderFormat(const fs::path& folder) {
+  if (fs::is_empty(folder)) throw InputError(folder, "the folder is empty");
+  if (const auto format = FolderFormat(folder)) return *format;
   throw UnknownFormat(folder);
+}
+
+std::vector<fs::path> RecordingSubfolders(const fs::path& folder) {
+  std::vector<fs::path> found;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(folder, ec)) {
+    if (entry.is_directory() && !fs::is_empty(entry.path()) && FolderFormat(entry.path())) {
+      found.push_back(entry.path());
+    }
+  }
+  std::sort(found.begin(), found.end());
+  return found;
 }
 
 }  // namespace
@@ -108,6 +126,19 @@ RecordingFormat DetectRecordingFormat(const fs::path& path) {
     return RecordingFormat::kPcd;
   }
   throw UnknownFormat(path);
+}
+
+std::vector<fs::path> RecordingsIn(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::is_directory(path, ec) || fs::is_empty(path, ec) || FolderFormat(path)) return {path};
+  // A synth output: its recordings/, not its srl/ layout, which holds the same persons again.
+  if (fs::exists(path / "synth.json") && fs::is_directory(path / "recordings", ec)) {
+    std::vector<fs::path> found = RecordingSubfolders(path / "recordings");
+    if (!found.empty()) return found;
+  }
+  std::vector<fs::path> found = RecordingSubfolders(path);
+  if (found.empty()) return {path};  // DetectRecordingFormat names what is wrong with it
+  return found;
 }
 
 RecordingIndex IndexRecording(const fs::path& path, RecordingFormat format,

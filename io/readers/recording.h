@@ -12,7 +12,7 @@
 
 namespace tessera {
 
-// The recording formats of DESIGN.md; their names are what `--format` takes.
+// The recording formats of docs/design.md; their names are what `--format` takes.
 enum class RecordingFormat { kTum, kCad60, kSrl, kPcd, kGrabber, kTessera };
 const char* ToString(RecordingFormat format);
 // Throws InputError naming `where` for an unknown name.
@@ -39,7 +39,7 @@ struct TrueAttribute {
   int value = 0;
 };
 
-// A pre-segmented person crop (SRL layout) with its pose file, in the crop frame of DESIGN.md.
+// A pre-segmented person crop (SRL layout) with its pose file, in the crop frame of docs/design.md.
 struct CropPose {
   std::optional<double> position_x, position_y, velocity_x, velocity_y;
   std::optional<double> theta_deg, sensor_distance;
@@ -64,7 +64,7 @@ struct SplitList {
 };
 
 // What the import needs of one frame without decoding it. Paths are relative to the recording
-// root (DESIGN.md: the root can be moved).
+// root (docs/design.md: the root can be moved).
 struct FrameEntry {
   long index = 0;
   double timestamp = 0.0;
@@ -111,6 +111,13 @@ struct ReaderOptions {
 
 // Detects the format of `path` from the files it holds; throws InputError when none fits.
 RecordingFormat DetectRecordingFormat(const std::filesystem::path& path);
+
+// The recordings a path names for `tessera import`: the path itself when it is a file or a
+// recording folder (an SRL layout and a PCD folder keep that meaning); for a `tessera synth`
+// output its recordings/ (not its srl/ layout, the same persons again); for any other folder each
+// immediate subfolder that is a recording, sorted. A folder holding none is returned as it is, so
+// that format detection names the problem.
+std::vector<std::filesystem::path> RecordingsIn(const std::filesystem::path& path);
 
 // Builds the index of the recording at `path` (a folder, or a single PCD file) read as `format`.
 // Reads only index files and names, never pixels, so it is cheap for 10,000 frames. Throws

@@ -96,6 +96,57 @@ TEST_F(ImportJobTest, OneBadPathWritesNoneOfThem) {
   EXPECT_EQ(db.Summary().recordings, 0);
 }
 
+// A folder that holds recordings stands for them; other subfolders are passed over.
+TEST_F(ImportJobTest, AFolderOfRecordingsImportsEachOfThem) {
+  WriteTumFixture(dir_ / "lab/b_tum", 3);
+  WriteTumFixture(dir_ / "lab/a_tum", 2);
+  fs::create_directories(dir_ / "lab/notes");
+  testing::WriteFileBytes(dir_ / "lab/notes/todo.md", "nothing to import\n");
+  const ImportResult result = RunImport(Options({dir_ / "lab"}), progress_);
+  ASSERT_EQ(result.recordings.size(), 2u);
+  EXPECT_EQ(result.recordings[0].path.filename(), "a_tum");
+  EXPECT_EQ(result.recordings[1].path.filename(), "b_tum");
+  EXPECT_EQ(result.recordings[1].frames, 3);
+}
+
+TEST_F(ImportJobTest, AFolderOfRecordingsIsAllOrNothing) {
+  WriteTumFixture(dir_ / "lab/good", 2);
+  fs::create_directories(dir_ / "lab/bad");
+  testing::WriteFileBytes(dir_ / "lab/bad/rgb.txt", "1.0 rgb/missing.png\n");
+  testing::WriteFileBytes(dir_ / "lab/bad/depth.txt", "1.0 depth/missing.png\n");
+  EXPECT_THROW(RunImport(Options({dir_ / "lab"}), progress_), InputError);
+  const auto db = ProjectDatabase::Open(project_, ProjectDatabase::Access::kRead);
+  EXPECT_EQ(db.Summary().recordings, 0);
+}
+
+// A synth output holds the same persons twice, as recordings/ and as an SRL layout in srl/: only
+// recordings/ is imported.
+TEST_F(ImportJobTest, ASynthOutputImportsItsRecordingsNotItsSrlLayout) {
+  const fs::path out = dir_ / "synth_out";
+  WriteTumFixture(out / "recordings/one", 2);
+  WriteTumFixture(out / "recordings/two", 3);
+  fs::create_directories(out / "srl");
+  testing::WriteFileBytes(out / "srl/groundtruth.txt", "1 male 30 0 0 0 0 0 0 1 0 1\n");
+  testing::WriteFileBytes(out / "synth.json", "{}\n");
+  const ImportResult result = RunImport(Options({out}), progress_);
+  ASSERT_EQ(result.recordings.size(), 2u);
+  EXPECT_EQ(result.recordings[0].path, out / "recordings/one");
+  EXPECT_EQ(result.recordings[1].path, out / "recordings/two");
+}
+
+TEST_F(ImportJobTest, AFolderWithoutRecordingsIsOneError) {
+  fs::create_directories(dir_ / "lab/empty");
+  fs::create_directories(dir_ / "lab/notes");
+  testing::WriteFileBytes(dir_ / "lab/notes/todo.md", "nothing\n");
+  try {
+    RunImport(Options({dir_ / "lab"}), progress_);
+    FAIL() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot tell the recording format"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST_F(ImportJobTest, AClashWhileWritingLeavesEveryRecordingUnwritten) {
   WriteTesseraFixture(dir_ / "ours", 2);
   WriteTesseraFixture(dir_ / "theirs", 2);
