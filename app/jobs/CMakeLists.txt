@@ -23,6 +23,7 @@ add_library(tessera_jobs
   labels_job.cc
   votes_job.cc
   import_job.cc
+  paper_figures.cc
   render_frame_job.cc
   report_charts.cc
   report_experiment.cc

@@ -87,14 +87,19 @@ std::vector<bool> BestInColumn(const json& rows, size_t row) {
   return best;
 }
 
+// Each cell with the paper's figure for it beneath, where the paper prints one.
 std::string CellsHtml(const json& row, const std::vector<bool>& best) {
   std::string html;
   for (size_t i = 0; i < row["cells"].size(); ++i) {
     const json& cell = row["cells"][i];
+    const json& paper = row["paper"][i];
+    const std::string beside = paper.is_number() ? "<br><span class=\"small\">paper " +
+                                                       Percent(paper.get<double>()) + "</span>"
+                                                 : "";
     if (cell.is_object()) {
-      html += Td(MeanStdText(cell), best[i] ? "best" : "");
+      html += Td(MeanStdText(cell) + beside, best[i] ? "best" : "");
     } else {
-      html += Td(Text(row["missing"][i]), "missing");
+      html += Td(Text(row["missing"][i]) + beside, "missing");
     }
   }
   return html;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "app/jobs/paper_figures.h"
 #include "app/jobs/report_parts.h"
 #include "core/evaluation/protocol.h"
 
@@ -23,9 +24,12 @@ json SummaryOrNull(const json* cell, const char* what) {
 
 json Accuracy(const json* cell) { return SummaryOrNull(cell, "accuracy"); }
 
-// One table entry: {key, mean, std, n}, or null with the reason in `missing`.
+// One table entry: {key, mean, std, n}, or null with the reason in `missing`; `paper` gets what
+// the paper prints for the cell (a share) or null.
 void AddEntry(const Experiment& e, const std::string& attribute, const std::string& key,
-              json& row) {
+              PaperFigure figure, json& row) {
+  const std::optional<double> paper = PaperAccuracy(figure, attribute, key);
+  row["paper"].push_back(paper ? json(*paper) : json(nullptr));
   const json accuracy = Accuracy(e.Cell(attribute, key));
   if (accuracy.is_object()) {
     row["cells"].push_back({{"key", key},
@@ -91,8 +95,9 @@ json Fig3Json(const Experiment& e) {
                 {"n_pos", PersonCount(e, a, "yes")},
                 {"n_neg", PersonCount(e, a, "no")},
                 {"cells", json::array()},
-                {"missing", json::array()}};
-    for (const Column& c : kColumns) AddEntry(e, a, c.key, row);
+                {"missing", json::array()},
+                {"paper", json::array()}};
+    for (const Column& c : kColumns) AddEntry(e, a, c.key, PaperFigure::kFig3, row);
     rows.push_back(std::move(row));
   }
   return {{"subset", "seq1"}, {"subset_name", "(1)"}, {"columns", columns}, {"rows", rows}};
@@ -113,8 +118,13 @@ json Fig4Json(const Experiment& e) {
   for (const std::string& a : Rows(e, false)) {
     json table = {{"attribute", a}, {"evaluated", e.Evaluated(a)}, {"rows", json::array()}};
     for (const Method& m : kMethods) {
-      json row = {{"method", m.label}, {"cells", json::array()}, {"missing", json::array()}};
-      for (Subset s : kAllSubsets) AddEntry(e, a, m.prefix + std::string(SubsetKey(s)), row);
+      json row = {{"method", m.label},
+                  {"cells", json::array()},
+                  {"missing", json::array()},
+                  {"paper", json::array()}};
+      for (Subset s : kAllSubsets) {
+        AddEntry(e, a, m.prefix + std::string(SubsetKey(s)), PaperFigure::kFig4, row);
+      }
       table["rows"].push_back(std::move(row));
     }
     tables.push_back(std::move(table));

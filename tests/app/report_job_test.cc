@@ -264,6 +264,14 @@ TEST_F(ReportJob, WritesTablesChartsAndFailureSheets) {
     EXPECT_TRUE(table["rows"][1]["cells"][2].is_null());  // [1] is not in this grid
     EXPECT_FALSE(table["rows"][2]["cells"][2].is_null());
   }
+  // The paper's figure beside each cell: Fig. 3's and Fig. 4's sequence-1 cells differ.
+  EXPECT_NEAR(fig3["rows"][0]["paper"][5].get<double>(), 0.913, 1e-12);  // gender, +Y'CbCr
+  EXPECT_NEAR(fig3["rows"][4]["paper"][0].get<double>(), 0.628, 1e-12);  // jacket, [1]
+  EXPECT_NEAR(fig3["rows"][5]["paper"][6].get<double>(), 0.497, 1e-12);  // random label, HOG
+  EXPECT_NEAR(doc["fig4"]["tables"][0]["rows"][2]["paper"][0].get<double>(), 0.904, 1e-12);
+  EXPECT_NEAR(doc["fig4"]["tables"][1]["rows"][0]["paper"][3].get<double>(), 0.607, 1e-12);
+  EXPECT_NE(html.find("paper 91.3%"), std::string::npos);
+  EXPECT_NE(html.find("paper 60.7%"), std::string::npos);
   const json& usage = doc["fig5"][0];
   EXPECT_EQ(usage["cell"], kMainCell);
   EXPECT_EQ(usage["features"][0]["name"], "density");  // ties sorted by name: density, points
