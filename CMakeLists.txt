@@ -26,7 +26,7 @@ function(tessera_target_warnings target)
   target_compile_options(${target} PRIVATE ${TESSERA_WARNINGS})
 endfunction()
 
-# Order matters: Qt 6 before PCL (DESIGN.md, build pitfalls: PCL's VTK drags in Qt 5 targets).
+# Order matters: Qt 6 before PCL (docs/design.md, build pitfalls: PCL's VTK drags in Qt 5 targets).
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Charts Test)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs ml objdetect video)

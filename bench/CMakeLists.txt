@@ -28,8 +28,8 @@ target_include_directories(tessera_export_bench PRIVATE ${CMAKE_SOURCE_DIR})
 target_compile_definitions(tessera_export_bench PRIVATE TESSERA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 tessera_target_warnings(tessera_export_bench)
 
-# Real-time classifier (DESIGN.md, Runtime): clouds per second of a 100- and a 500-stump model on
-# one thread, preprocessing included; TESSERA_BENCH_MODEL=model.json adds a trained model. Run:
+# Real-time classifier (docs/design.md, Method notes): clouds per second of a 100- and a
+# 500-stump model on one thread, preprocessing included; TESSERA_BENCH_MODEL=model.json adds a trained model. Run:
 # build/release/bench/tessera_classify_bench
 add_executable(tessera_classify_bench classify_bench.cc)
 target_link_libraries(tessera_classify_bench PRIVATE tessera_core tessera_io benchmark::benchmark)

@@ -1,4 +1,4 @@
-// Learner speed and memory (DESIGN.md, Learner): Tessera's own TrainBoost with 1 and 2 threads
+// Learner speed and memory (docs/design.md, Learner): Tessera's own TrainBoost with 1 and 2 threads
 // against cv::ml::Boost, Real AdaBoost, depth-1 trees, weight trim 0.95, 100 weak classifiers,
 // on the same matrix: 4,000 training rows × 4,000 columns plus 2,000 held-out rows, synthetic;
 // or, with TESSERA_BENCH_DATASET=FILE.h5, taken from that dataset's real feature matrix (all 30

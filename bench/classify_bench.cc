@@ -1,4 +1,4 @@
-// Real-time classification speed (DESIGN.md, Runtime: the paper reaches 125 Hz on one core;
+// Real-time classification speed (docs/design.md, Runtime: the paper reaches 125 Hz on one core;
 // Tessera's target is 5,000 clouds/s for ~13,500-point clouds and 100 stumps, preprocessing
 // included), on one thread.
 //
@@ -30,7 +30,7 @@
 #include "core/features/preprocess.h"
 #include "core/features/voxel_features.h"
 #include "io/files/srl_yaml_model.h"
-#include "io/pcl/pcd_file.h"
+#include "io/pcd/pcd_file.h"
 
 namespace tessera {
 namespace {

@@ -17,7 +17,7 @@
 #include <random>
 
 #include "core/features/feature_matrix.h"
-#include "io/pcl/pcd_file.h"
+#include "io/pcd/pcd_file.h"
 
 namespace tessera {
 namespace {

@@ -18,7 +18,7 @@
 
 #include "app/jobs/annotation.h"
 #include "bench/bench_project.h"
-#include "io/pcl/pcd_file.h"
+#include "io/pcd/pcd_file.h"
 #include "ui/main_window.h"
 
 namespace fs = std::filesystem;

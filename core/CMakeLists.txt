@@ -1,4 +1,4 @@
-# tessera_core: algorithms on in-memory data. No files, no SQL, no Qt (DESIGN.md, Layers).
+# tessera_core: algorithms on in-memory data. No files, no SQL, no Qt (docs/design.md, Layers).
 add_library(tessera_core
   types/ground_truth.cc
   util/json_checks.cc

@@ -1,8 +1,10 @@
-# tessera_io: everything that touches disk. PCL headers stay in io/pcl/ (DESIGN.md, build pitfalls).
+# tessera_io: everything that touches disk. PCL headers stay in io/pcl/ (docs/design.md, Build
+# pitfalls on Debian 12).
 add_library(tessera_io
   embedded_file.h
 )
 add_subdirectory(db)
+add_subdirectory(pcd)
 add_subdirectory(readers)
 add_subdirectory(pcl)
 add_subdirectory(image)

@@ -11,7 +11,7 @@ first seed paper, Sec. IV). Columns: id gender age unused has_glasses has_jacket
 has_long_sleeves has_long_hair has_long_trousers (whitespace separated, '#' comments).
 
 Output (JSON on stdout): under "population", the members of a config's `population` object
-(paste them into sample_data/*.json): the joint attribute table in DESIGN.md's names and order gender (1 = male),
+(paste them into sample_data/*.json): the joint attribute table in docs/design.md's names and order gender (1 = male),
 long_hair, long_sleeves, long_trousers, jacket; the age histogram; glasses and hat rates per sex; and
 under "check", the marginals, age means/SDs (n - 1) and the male-long_hair correlation, to compare
 with the paper (Fig. 3: 68/69, jacket 20, long sleeves 60, long hair 70, long trousers 111; Sec. V-A:

@@ -1,6 +1,6 @@
 # tessera_ui: Qt widgets over app/jobs and the project database (docs/studio.md). It links
-# Tessera's libraries only; PCL's CMake targets stay out of here (DESIGN.md, build pitfalls), and
-# widgets never read files themselves.
+# Tessera's libraries only; PCL's CMake targets stay out of here (docs/design.md, Build pitfalls
+# on Debian 12), and widgets never read files themselves.
 set(CMAKE_AUTOMOC ON)
 add_library(tessera_ui
   annotate_view.cc

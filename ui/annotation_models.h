@@ -32,7 +32,7 @@ class PersonQueueModel : public QAbstractListModel {
 };
 
 // One person's attributes (PersonVotes), one row each: the attribute, the annotator's vote, and
-// unless blind everybody's votes and the label. Blind mode (DESIGN.md's annotators) hides the
+// unless blind everybody's votes and the label. Blind mode (docs/design.md's annotators) hides the
 // last two columns' contents so an annotator is not swayed by the others.
 class AttributeVotesModel : public QAbstractTableModel {
   Q_OBJECT

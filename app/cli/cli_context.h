@@ -19,7 +19,7 @@ struct Context {
   bool json = false;
   std::stop_source stop;  // requested on Ctrl-C
 
-  // --project, else $TESSERA_PROJECT, else ./tessera.db (DESIGN.md, Command line).
+  // --project, else $TESSERA_PROJECT, else ./tessera.db (docs/design.md, Command line).
   std::filesystem::path ProjectPath() const;
 };
 

@@ -7,7 +7,7 @@
 #include "app/cli/commands.h"
 #include "core/features/voxel_features.h"
 #include "core/util/error.h"
-#include "io/pcl/pcd_file.h"
+#include "io/pcd/pcd_file.h"
 
 namespace tessera::cli {
 namespace {

@@ -1,5 +1,5 @@
-// `tessera`: the command line. Errors follow DESIGN.md: one line `tessera: error: <where>: <what>`
-// on stderr, status 2 for bad input, 1 for internal failure.
+// `tessera`: the command line. Errors follow docs/design.md: one line `tessera: error: <where>:
+// <what>` on stderr, status 2 for bad input, 1 for internal failure.
 #include <malloc.h>
 
 #include <csignal>

@@ -16,7 +16,7 @@ namespace tessera {
 // (app/jobs/votes_job.h), the code of `tessera vote`.
 
 // The attributes annotators vote on, in the order of `tessera attributes list`: all of the
-// project's but the control attribute, whose label is a coin flip (DESIGN.md, Attributes).
+// project's but the control attribute, whose label is a coin flip (docs/design.md, Attributes).
 std::vector<AttributeRow> VotedAttributes(const ProjectDatabase& db);
 
 enum class QueueFilter { kAll, kNotVotedByMe, kInConflict };

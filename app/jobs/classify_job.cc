@@ -8,7 +8,7 @@
 #include "core/util/error.h"
 #include "io/dataset/dataset_file.h"
 #include "io/files/model_file.h"
-#include "io/pcl/pcd_file.h"
+#include "io/pcd/pcd_file.h"
 
 namespace tessera {
 namespace {
@@ -22,7 +22,7 @@ struct LoadedCloud {
 
 // Records are filled member by member, never braced around a call that can throw: GCC 12 destroys
 // a nested aggregate member twice when a later initializer throws, which turned every unreadable
-// PCD behind a path of 16 characters or more into a double free (docs/reliability.md, Aggregates
+// PCD behind a path of 16 characters or more into a double free (docs/RELIABILITY.md, Aggregates
 // and exceptions).
 LoadedCloud ReadPcdInput(const std::filesystem::path& file) {
   LoadedCloud loaded;

@@ -14,7 +14,7 @@
 #include "core/util/error.h"
 #include "io/db/project_database.h"
 #include "io/files/detector_model_file.h"
-#include "io/pcl/pcd_file.h"
+#include "io/pcd/pcd_file.h"
 
 namespace tessera {
 namespace fs = std::filesystem;

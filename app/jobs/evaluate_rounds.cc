@@ -4,8 +4,8 @@
 #include <map>
 
 #include "core/features/voxel_features.h"
-#include "core/synth/random.h"
 #include "core/util/error.h"
+#include "core/util/random.h"
 
 namespace tessera {
 namespace {
@@ -14,7 +14,7 @@ namespace {
 // among the attributes evaluated.
 uint64_t PartSeed(uint64_t base, int round, const std::string& attribute, Subset subset,
                   uint64_t purpose) {
-  return ProtocolSeed(base, {static_cast<uint64_t>(round), synth::Fnv1a(attribute),
+  return ProtocolSeed(base, {static_cast<uint64_t>(round), Fnv1a(attribute),
                              static_cast<uint64_t>(subset), purpose});
 }
 
@@ -61,8 +61,8 @@ std::vector<EvalRound> RandomRounds(const EvaluateOptions& options, const Traini
   std::vector<EvalRound> rounds;
   for (int r = 0; r < options.protocol.rounds; ++r) {
     const std::vector<bool> train_subject = SplitSubjects(
-        subject_labels, ProtocolSeed(options.protocol.seed,
-                                     {static_cast<uint64_t>(r), synth::Fnv1a(run.attribute)}));
+        subject_labels,
+        ProtocolSeed(options.protocol.seed, {static_cast<uint64_t>(r), Fnv1a(run.attribute)}));
     EvalRound round;
     round.round = r;
     round.labels = run.labels;

@@ -80,17 +80,16 @@ struct ExportResult {
   int64_t points = 0;
   int64_t frames = 0;
   int64_t skipped_empty = 0;       // detections whose cut-out had no point
-  int64_t skipped_unlabelled = 0;  // not used: samples keep codes -1/-2 (DESIGN.md)
+  int64_t skipped_unlabelled = 0;  // not used: samples keep codes -1/-2 (docs/design.md)
   ExportPlan plan;
 };
 
-// Exports the project's person detections as a dataset: the HDF5 file of DESIGN.md (Dataset file;
-// schemas/dataset_file.md) or the SRL layout. Frames are decoded and cut out on `threads` threads
-// while the file is written in frame order, so the output is the same whatever the thread count.
-// Everything is written under a temporary name and renamed when complete; on any failure or stop
-// nothing is left behind and an existing output is unchanged.
-// What an export did, as the CLI prints it and the Studio shows it: the file written and what was
-// left out, one line each.
+// Exports the project's person detections as a dataset: the HDF5 file of docs/design.md (Dataset
+// file; schemas/dataset_file.md) or the SRL layout. Frames are decoded and cut out on `threads`
+// threads while the file is written in frame order, so the output is the same whatever the thread
+// count. Everything is written under a temporary name and renamed when complete; on any failure or
+// stop nothing is left behind and an existing output is unchanged. What an export did, as the CLI
+// prints it and the Studio shows it: the file written and what was left out, one line each.
 std::vector<std::string> ExportSummary(const ExportResult& result);
 
 ExportResult RunExport(const ExportOptions& options, ProgressSink& progress,

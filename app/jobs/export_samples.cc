@@ -6,7 +6,7 @@
 #include "core/geometry/person_sample.h"
 #include "core/util/error.h"
 #include "io/files/output_file.h"
-#include "io/pcl/pcd_file.h"
+#include "io/pcd/pcd_file.h"
 #include "io/readers/recording.h"
 #include "io/synth/synth_output.h"
 

@@ -8,7 +8,7 @@
 
 namespace tessera {
 
-// The inputs of the label table from an open project (DESIGN.md, Labels): every person, the
+// The inputs of the label table from an open project (docs/design.md, Labels): every person, the
 // attributes asked for (all of the project's, in their order, when `attributes` is empty), the
 // current votes on them, adjudications, reference labels and synthetic ground truth. InputError
 // for an attribute the project does not have or `min_votes` below 1.

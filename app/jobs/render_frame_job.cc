@@ -10,7 +10,7 @@
 #include "core/util/error.h"
 #include "io/db/project_database.h"
 #include "io/files/output_file.h"
-#include "io/pcl/pcd_file.h"
+#include "io/pcd/pcd_file.h"
 
 namespace tessera {
 namespace {

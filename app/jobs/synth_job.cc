@@ -231,16 +231,16 @@ SynthResult RunSynth(const SynthOptions& options, ProgressSink& progress, std::s
   result.seed = options.seed.value_or(config.seed);
   progress.Report("drawing the population", 0, 0);
   const auto population =
-      synth::DrawPopulation(config.population, synth::SeedFor(result.seed, {kPopulationSeed}));
-  const auto votes = synth::SimulateVotes(population, config.annotators,
-                                          synth::SeedFor(result.seed, {kVotesSeed}));
+      synth::DrawPopulation(config.population, SeedFor(result.seed, {kPopulationSeed}));
+  const auto votes =
+      synth::SimulateVotes(population, config.annotators, SeedFor(result.seed, {kVotesSeed}));
   result.persons = static_cast<int64_t>(population.size());
   result.subjects = CountSubjects(population);
   result.votes = static_cast<int64_t>(votes.size());
-  const auto plans = options.persons_only
-                         ? std::vector<synth::RecordingPlan>{}
-                         : synth::PlanRecordings(config, population,
-                                                 synth::SeedFor(result.seed, {kRecordingsSeed}));
+  const auto plans =
+      options.persons_only
+          ? std::vector<synth::RecordingPlan>{}
+          : synth::PlanRecordings(config, population, SeedFor(result.seed, {kRecordingsSeed}));
 
   const fs::path partial = PartialFolder(options.out);
   std::error_code ec;

@@ -8,7 +8,8 @@
 
 namespace tessera {
 
-// AdaBoost over decision stumps with missing values (first paper, Sec. III-B; DESIGN.md, Learner).
+// AdaBoost over decision stumps with missing values (first paper, Sec. III-B; docs/design.md,
+// Learner).
 //
 // A stump looks at one column x of the feature matrix: output `missing` when x is missing (NaN),
 // `left` when x <= threshold, `right` otherwise. The strong classifier's score is

@@ -2,7 +2,7 @@
 
 // Tessera's public classifier header: what a robot links (find_package(Tessera), see
 // examples/classify_pcd). Load a model file's text with ModelFromJson, build a Classifier, and
-// classify raw person crops in the crop frame (DESIGN.md, Person crop).
+// classify raw person crops in the crop frame (docs/design.md, Person crop).
 
 #include <memory>
 #include <string_view>

@@ -1,5 +1,5 @@
 // ModelFromJson: the model file reader. Every check names the JSON path of what is wrong, so
-// that the one line at the edge (DESIGN.md, Errors) tells a user where to look.
+// that the one line at the edge (docs/design.md, Errors) tells a user where to look.
 
 #include <cmath>
 #include <cstdint>

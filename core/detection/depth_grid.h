@@ -11,7 +11,7 @@
 
 namespace tessera::detection {
 
-// The organized world-frame cloud the detector works on (DESIGN.md's world frame: x forward,
+// The organized world-frame cloud the detector works on (docs/design.md's world frame: x forward,
 // y left, z up, the paper's frame), on a grid of step x step pixel blocks of the depth image:
 // grid pixel (gu, gv) covers image pixels [gu step, (gu + 1) step) x [gv step, (gv + 1) step) and
 // holds the nearest of their points. The paper's P (pixel to 3D point) is Point(); its Q (3D
@@ -47,8 +47,8 @@ struct DepthGrid {
 };
 
 // The horizontal axis across the line of sight from the sensor to a world point (the person
-// crop's y axis, DESIGN.md): Lateral(x, y) is a point's coordinate along it. Widths of a person
-// are measured along it, so they do not shrink with the person's bearing.
+// crop's y axis, docs/design.md): Lateral(x, y) is a point's coordinate along it. Widths of a
+// person are measured along it, so they do not shrink with the person's bearing.
 struct AcrossSight {
   explicit AcrossSight(const Eigen::Vector3d& p)
       : c(std::cos(std::atan2(p.y(), p.x()))), s(std::sin(std::atan2(p.y(), p.x()))) {}

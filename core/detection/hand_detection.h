@@ -36,7 +36,7 @@ HandResult DetectHands(const DepthGrid& grid, const HeadCandidate& head,
                        const Silhouette& silhouette, const cv::Mat& rgb, const HandOptions& options,
                        double head_height);
 
-// The HSV class of a colour (H in degrees [0, 360), S and V in [0, 1], DESIGN.md's
+// The HSV class of a colour (H in degrees [0, 360), S and V in [0, 1], docs/design.md's
 // convention), or -1 when V is below min_value.
 int HsvClass(uint8_t r, uint8_t g, uint8_t b, const HandOptions& options);
 

@@ -8,8 +8,8 @@
 #include <stdexcept>
 
 #include "core/boost/parallel.h"
-#include "core/synth/random.h"
 #include "core/util/progress.h"
+#include "core/util/random.h"
 
 namespace tessera::detection {
 namespace {
@@ -100,7 +100,7 @@ std::vector<size_t> Subset(const std::vector<int>& y, size_t limit, uint64_t see
   std::vector<size_t> rows(y.size());
   std::iota(rows.begin(), rows.end(), size_t{0});
   if (rows.size() <= limit) return rows;
-  synth::Rng rng(seed);
+  Rng rng(seed);
   for (size_t i = rows.size() - 1; i > 0; --i)
     std::swap(rows[i], rows[static_cast<size_t>(rng.Index(static_cast<int>(i + 1)))]);
   const double share = static_cast<double>(limit) / static_cast<double>(rows.size());
@@ -126,7 +126,7 @@ std::vector<int> FoldOf(const std::vector<size_t>& rows, const std::vector<int64
   std::map<int64_t, int> groups;
   for (size_t r : rows) groups.emplace(group[r], 0);
   std::vector<int> fold(rows.size());
-  synth::Rng rng(seed ^ 0x5eedf01dULL);
+  Rng rng(seed ^ 0x5eedf01dULL);
   if (static_cast<int>(groups.size()) >= folds) {
     std::vector<int64_t> ids;
     for (const auto& [id, _] : groups) ids.push_back(id);

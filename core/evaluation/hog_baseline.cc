@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "core/evaluation/protocol.h"
-#include "core/synth/random.h"
+#include "core/util/random.h"
 
 namespace tessera {
 namespace {
@@ -134,7 +134,7 @@ HogSvm HogSvm::Train(const cv::Mat& features, const std::vector<int>& labels,
   std::vector<int> subjects(groups);
   std::sort(subjects.begin(), subjects.end());
   subjects.erase(std::unique(subjects.begin(), subjects.end()), subjects.end());
-  synth::Rng rng(options.seed);
+  Rng rng(options.seed);
   for (size_t i = subjects.size(); i > 1; --i) {
     std::swap(subjects[i - 1], subjects[static_cast<size_t>(rng.Index(static_cast<int>(i)))]);
   }

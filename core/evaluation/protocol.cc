@@ -6,7 +6,7 @@
 #include <map>
 #include <stdexcept>
 
-#include "core/synth/random.h"
+#include "core/util/random.h"
 
 namespace tessera {
 namespace {
@@ -17,7 +17,7 @@ double Ratio(double a, double b) { return b > 0.0 ? a / b : kNaN; }
 
 // Fisher-Yates with the project's own generator, so a seed shuffles alike everywhere.
 template <typename T>
-void Shuffle(std::vector<T>& items, synth::Rng& rng) {
+void Shuffle(std::vector<T>& items, Rng& rng) {
   for (size_t i = items.size(); i > 1; --i) {
     const auto j = static_cast<size_t>(rng.Index(static_cast<int>(i)));
     std::swap(items[i - 1], items[j]);
@@ -127,7 +127,7 @@ std::vector<int> SubjectLabels(const std::vector<EvalSample>& samples,
 }
 
 std::vector<bool> SplitSubjects(const std::vector<int>& subject_labels, uint64_t round_seed) {
-  synth::Rng rng(round_seed);
+  Rng rng(round_seed);
   std::vector<bool> train(subject_labels.size(), false);
   bool round_up = rng.Bernoulli(0.5);
   for (int stratum : {1, 0, -1}) {
@@ -173,7 +173,7 @@ std::vector<uint32_t> BalanceByUndersampling(const std::vector<uint32_t>& sample
     by_class[static_cast<size_t>(label)].push_back(i);
   }
   const size_t keep = std::min(by_class[0].size(), by_class[1].size());
-  synth::Rng rng(seed);
+  Rng rng(seed);
   std::vector<uint32_t> kept;
   for (auto& members : by_class) {
     Shuffle(members, rng);
@@ -184,7 +184,7 @@ std::vector<uint32_t> BalanceByUndersampling(const std::vector<uint32_t>& sample
 }
 
 uint64_t ProtocolSeed(uint64_t base, std::initializer_list<uint64_t> path) {
-  return synth::SeedFor(base, path);
+  return SeedFor(base, path);
 }
 
 void BinaryCounts::Add(int label, int predicted) {

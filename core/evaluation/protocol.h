@@ -7,7 +7,7 @@
 
 namespace tessera {
 
-// The evaluation protocol of the first paper, Sec. V (DESIGN.md, Method notes: Evaluation):
+// The evaluation protocol of the first paper, Sec. V (docs/design.md, Method notes: Evaluation):
 // rounds of repeated random sub-sampling split 50/50 by subject and stratified by label, frames of
 // sequences 2-4 subsampled, training and test sets balanced by undersampling frames, subsets by
 // sequence and distance. Pure functions of their inputs and a seed (docs/evaluation.md).

@@ -4,7 +4,7 @@
 #include <map>
 #include <numeric>
 
-#include "core/synth/random.h"
+#include "core/util/random.h"
 
 namespace tessera::evaluation {
 
@@ -16,7 +16,7 @@ std::vector<bool> SplitRecordingsByPerson(const std::vector<std::vector<std::str
     for (const std::string& p : list) ++total[p];
   std::vector<size_t> order(n);
   std::iota(order.begin(), order.end(), size_t{0});
-  synth::Rng rng(seed);
+  Rng rng(seed);
   for (size_t i = n; i > 1; --i)
     std::swap(order[i - 1], order[static_cast<size_t>(rng.Index(static_cast<int>(i)))]);
   const auto wanted = static_cast<size_t>(std::lround(test_share * static_cast<double>(n)));

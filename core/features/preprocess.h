@@ -8,8 +8,8 @@
 
 namespace tessera {
 
-// The pre-processing of Sec. III-D of the first paper, on a cloud in the crop frame (DESIGN.md,
-// Person crop: feet at z = 0, the person's axis at x = y = 0).
+// The pre-processing of Sec. III-D of the first paper, on a cloud in the crop frame
+// (docs/design.md, Person crop: feet at z = 0, the person's axis at x = y = 0).
 
 // Stretches z uniformly so that the highest finite point is at `height` (the paper: 1.8 m), x and y
 // unaltered, so persons of every stature fill B alike. A cloud with no point above the floor is

@@ -1,6 +1,6 @@
 #pragma once
 
-// The 30 per-voxel features of Tables I and II of the first seed paper, with DESIGN.md's
+// The 30 per-voxel features of Tables I and II of the first seed paper, with docs/design.md's
 // definitions (see docs/features.md for every formula as implemented).
 
 #include <array>
@@ -47,7 +47,7 @@ FeatureVector ComputeFeaturesOfPoints(const PointCloud& cloud, std::span<const u
 // The features of the voxel on the cloud as given (N = CountFinitePoints(cloud)).
 FeatureVector ComputeVoxelFeatures(const PointCloud& cloud, const VoxelBounds& voxel);
 
-// Colour conversions of DESIGN.md (Conventions), exposed for tests: H in degrees [0, 360)
+// Colour conversions of docs/design.md (Conventions), exposed for tests: H in degrees [0, 360)
 // (0 for greys), S and V in [0, 1]; Y'CbCr BT.601 full range with the 128 offset.
 std::array<double, 3> RgbToHsv(double r, double g, double b);
 std::array<double, 3> RgbToYCbCr(double r, double g, double b);

@@ -13,12 +13,13 @@ PointCloud PersonPointsWorld(const cv::Mat& depth, const cv::Mat& rgb, const cv:
                              uint16_t instance, const Intrinsics& intrinsics,
                              const CameraToWorld& camera_to_world);
 
-// Median x/y of a world-frame cloud (the person's position, DESIGN.md, Distance); NaN when empty.
+// Median x/y of a world-frame cloud (the person's position, docs/design.md, Distance); NaN when
+// empty.
 Eigen::Vector2d MedianXY(const PointCloud& world);
 
-// The person crop convention (DESIGN.md, Person crop; the SRL dataset's): world axes turned about z
-// so that +x points along the line of sight from the sensor to the person, median x/y at the
-// origin, z unchanged (feet at z = 0 because the world floor is at z = 0).
+// The person crop convention (docs/design.md, Person crop; the SRL dataset's): world axes turned
+// about z so that +x points along the line of sight from the sensor to the person, median x/y at
+// the origin, z unchanged (feet at z = 0 because the world floor is at z = 0).
 PointCloud ToCropFrame(const PointCloud& world);
 
 // The points of a crop-frame cloud within `radius` metres of the z axis: what a tracker's

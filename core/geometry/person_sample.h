@@ -11,7 +11,7 @@
 
 namespace tessera {
 
-// Cutting one person out of one frame for a dataset sample (DESIGN.md, Person crop).
+// Cutting one person out of one frame for a dataset sample (docs/design.md, Person crop).
 
 // What is known of where the person is in the frame.
 struct PersonRegion {

@@ -2,7 +2,7 @@
 
 namespace tessera {
 
-// Label codes everywhere (DESIGN.md, Labels).
+// Label codes everywhere (docs/design.md, Labels).
 inline constexpr int kLabelYes = 1;
 inline constexpr int kLabelNo = 0;
 inline constexpr int kLabelTooFewVotes = -1;

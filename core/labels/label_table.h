@@ -7,8 +7,9 @@
 
 namespace tessera {
 
-// Labels derived from votes (DESIGN.md, Labels), with the agreement figures and the disagreement
-// queue. In memory only: the project database supplies the inputs (app/jobs/labels_job).
+// Labels derived from votes (docs/design.md, Labels), with the agreement figures and the
+// disagreement queue. In memory only: the project database supplies the inputs
+// (app/jobs/labels_job).
 
 inline constexpr int kVoteNo = 0;
 inline constexpr int kVoteYes = 1;
@@ -38,7 +39,7 @@ struct LabelInputs {
   std::vector<LabelDecision> reference_labels;
   std::vector<LabelDecision> ground_truth;
   int min_votes = 2;  // yes/no votes a majority needs
-  // The control attribute (DESIGN.md, Attributes): its label is a seeded per-person coin flip,
+  // The control attribute (docs/design.md, Attributes): its label is a seeded per-person coin flip,
   // whatever the votes, so an evaluation that learns it shows a leak. Empty: none.
   std::string control_attribute = "random_label";
   uint64_t control_seed = 0;

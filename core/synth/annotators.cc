@@ -2,7 +2,7 @@
 
 #include <string_view>
 
-#include "core/synth/random.h"
+#include "core/util/random.h"
 
 namespace tessera::synth {
 namespace {

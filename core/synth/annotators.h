@@ -21,7 +21,7 @@ struct AnnotatorOptions {
 struct SimulatedVote {
   std::string annotator;
   std::string person;     // code
-  std::string attribute;  // DESIGN.md name
+  std::string attribute;  // docs/design.md name
   std::string value;      // "yes", "no" or "unsure"
 };
 

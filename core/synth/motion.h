@@ -3,9 +3,9 @@
 #include <vector>
 
 #include "core/synth/body.h"
-#include "core/synth/random.h"
 #include "core/synth/scene.h"
 #include "core/types/camera.h"
+#include "core/util/random.h"
 
 namespace tessera::synth {
 

@@ -54,7 +54,8 @@ struct Appearance {
   double skin_tone = 1.0;
 };
 
-// One synthetic person: a human (subject) in one set of clothes, as DESIGN.md's Persons define it.
+// One synthetic person: a human (subject) in one set of clothes, as docs/design.md's Persons define
+// it.
 struct PersonSpec {
   std::string code;     // e.g. "demo_person_001"
   std::string subject;  // the human; persons recorded twice in other clothes share it
@@ -62,7 +63,7 @@ struct PersonSpec {
   int age = 25;
   BodyShape shape;
   Appearance appearance;
-  // True attributes, DESIGN.md names (gender: 1 = male), 0 or 1: the ground truth.
+  // True attributes, docs/design.md names (gender: 1 = male), 0 or 1: the ground truth.
   std::map<std::string, int> attributes;
   // Attributes whose truth a human annotator could reasonably read either way (medium hair, 3/4
   // trousers, cardigan): the simulated annotators disagree mostly here.

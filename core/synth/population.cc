@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "core/synth/random.h"
+#include "core/util/random.h"
 
 namespace tessera::synth {
 namespace {

@@ -10,7 +10,8 @@
 namespace tessera::synth {
 
 // Joint distribution of the binary attributes: one weight per combination that occurs (the counts
-// of the real SRL labels, DESIGN.md's names). `pattern` has one '0'/'1' per attribute, in order.
+// of the real SRL labels, docs/design.md's names). `pattern` has one '0'/'1' per attribute, in
+// order.
 struct AttributeTable {
   std::vector<std::string>
       attributes;  // e.g. gender, long_hair, long_sleeves, long_trousers, jacket

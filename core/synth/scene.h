@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "core/synth/primitives.h"
-#include "core/synth/random.h"
 #include "core/types/ground_truth.h"
+#include "core/util/random.h"
 
 namespace tessera::synth {
 

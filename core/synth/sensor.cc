@@ -8,7 +8,7 @@ namespace {
 
 double Radians(double degrees) { return degrees * std::numbers::pi / 180.0; }
 
-// Principal point at the image centre in the pixel-centre convention (DESIGN.md): the optical
+// Principal point at the image centre in the pixel-centre convention (docs/design.md): the optical
 // axis passes between the two middle columns of an even-width image, as for KinectV1Intrinsics.
 Intrinsics CentredIntrinsics(int width, int height, double focal) {
   return {width, height, focal, focal, (width - 1) / 2.0, (height - 1) / 2.0};

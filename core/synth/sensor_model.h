@@ -4,9 +4,9 @@
 #include <opencv2/core/mat.hpp>
 
 #include "core/synth/primitives.h"
-#include "core/synth/random.h"
 #include "core/synth/raycast.h"
 #include "core/synth/sensor.h"
+#include "core/util/random.h"
 
 namespace tessera::synth {
 
@@ -15,8 +15,8 @@ struct Lighting {
   Eigen::Vector3d direction_world{-0.3, 0.2, 1.0};  // towards the main light (ceiling lamp)
   double ambient = 0.45;
   double diffuse = 0.55;
-  double gain = 1.0;                                 // exposure / illumination level
-  Eigen::Vector3d white_balance{1.0, 1.0, 1.0};      // per-channel gain, R G B
+  double gain = 1.0;                             // exposure / illumination level
+  Eigen::Vector3d white_balance{1.0, 1.0, 1.0};  // per-channel gain, R G B
 };
 
 struct SensorFrame {

@@ -7,7 +7,7 @@
 #include <array>
 #include <cstdint>
 
-#include "core/synth/random.h"
+#include "core/util/random.h"
 
 namespace tessera::synth::detail {
 

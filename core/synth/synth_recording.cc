@@ -265,7 +265,7 @@ PersonObservation RecordingScene::Observe(size_t slot, const BodyPose& pose, con
   observation.head_visible_fraction =
       Share(VisibleHeadPixels(ideal, primitives, instance), 4 * whole.head_pixels);
   observation.posture = PostureOf(pose);
-  // Distance and bearing of the noiseless visible points, as DESIGN.md defines them.
+  // Distance and bearing of the noiseless visible points, as docs/design.md defines them.
   const Eigen::Vector2d median = MedianXY(PersonPointsWorld(
       ideal.depth, cv::Mat(), ideal.instance, instance, sensor_.intrinsics, camera_to_world_));
   if (std::isfinite(median.x())) {

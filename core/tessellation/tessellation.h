@@ -12,9 +12,9 @@ namespace tessera {
 // Tessellations of the parent volume B (seed paper 000, Sec. III-A, Algorithm 1;
 // docs/tessellations.md).
 //
-// Frame: the person crop of DESIGN.md (x along the line of sight, y left, z up, feet at z = 0, the
-// person's axis at x = y = 0). B is W × D × H metres: width W along y, depth D along x, height H
-// along z (the paper's w, d, h order), centred on the axis in x and y and standing on z = 0:
+// Frame: the person crop of docs/design.md (x along the line of sight, y left, z up, feet at z = 0,
+// the person's axis at x = y = 0). B is W × D × H metres: width W along y, depth D along x, height
+// H along z (the paper's w, d, h order), centred on the axis in x and y and standing on z = 0:
 //   B = [-D/2, D/2] × [-W/2, W/2] × [0, H]   (closed).
 // Sizes, cell counts and protrusions below are in that W, D, H order; voxel boxes are in x, y, z.
 //

@@ -5,7 +5,7 @@
 namespace tessera {
 
 // Pinhole intrinsics of the depth image (RGB is registered to it). Pixel (u, v) is the centre of
-// column u, row v, so x = (u - cx) * z / fx (DESIGN.md, Conventions).
+// column u, row v, so x = (u - cx) * z / fx (docs/design.md, Conventions).
 struct Intrinsics {
   int width = 0;
   int height = 0;

@@ -5,8 +5,8 @@
 
 namespace tessera {
 
-// A plain struct of arrays (DESIGN.md, How data flows). Organized when width * height == size();
-// missing points of an organized cloud are NaN in all three coordinates.
+// A plain struct of arrays (docs/design.md, How data flows). Organized when width * height ==
+// size(); missing points of an organized cloud are NaN in all three coordinates.
 struct PointCloud {
   std::vector<float> xyz;    // 3 per point
   std::vector<uint8_t> rgb;  // 3 per point (R, G, B), or empty

@@ -8,7 +8,7 @@
 
 // Checked reading of the JSON documents core parses from text (model files): every failure is a
 // std::invalid_argument naming the JSON path ("svm.alpha[3]: not a finite number"), which the io
-// layer turns into the one line naming the file (DESIGN.md, Errors).
+// layer turns into the one line naming the file (docs/design.md, Errors).
 namespace tessera::json_checks {
 
 using Json = nlohmann::ordered_json;

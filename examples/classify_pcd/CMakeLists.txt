@@ -9,7 +9,7 @@ project(classify_pcd LANGUAGES C CXX)
 
 find_package(Tessera 0.1 REQUIRED)
 # Only what reading a PCD file needs: PCL's full configuration drags VTK's Qt 5 support along
-# (DESIGN.md, build pitfalls).
+# (docs/design.md, build pitfalls).
 find_package(PCL 1.13 REQUIRED COMPONENTS common io)
 
 add_executable(classify_pcd main.cc)

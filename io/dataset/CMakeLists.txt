@@ -1,4 +1,4 @@
-# The HDF5 dataset file (DESIGN.md, Dataset file; schemas/dataset_file.md).
+# The HDF5 dataset file (docs/design.md, Dataset file; schemas/dataset_file.md).
 target_sources(tessera_io PRIVATE
   dataset_writer.cc
   dataset_reader.cc

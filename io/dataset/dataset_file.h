@@ -16,7 +16,7 @@
 
 namespace tessera {
 
-// The HDF5 dataset file of DESIGN.md (Dataset file), documented in schemas/dataset_file.md.
+// The HDF5 dataset file of docs/design.md (Dataset file), documented in schemas/dataset_file.md.
 inline constexpr int kDatasetSchemaVersion = 1;
 inline constexpr int kCropWidth = 64;
 inline constexpr int kCropHeight = 128;
@@ -31,14 +31,14 @@ struct DatasetSample {
   int64_t frame = 0;          // the recording's frame number
   int64_t detection_id = 0;
   double timestamp = 0.0;
-  double distance = std::numeric_limits<double>::quiet_NaN();  // NaN = unknown (DESIGN.md)
+  double distance = std::numeric_limits<double>::quiet_NaN();  // NaN = unknown (docs/design.md)
   double bearing_deg = std::numeric_limits<double>::quiet_NaN();
   double orientation_deg = std::numeric_limits<double>::quiet_NaN();
   double visible_fraction = std::numeric_limits<double>::quiet_NaN();
   DetectionSource source = DetectionSource::kGroundTruth;
   bool from_mask = false;  // cut by the instance mask (else segmented around the detection)
   PixelBox box;            // in the depth image
-  PointCloud cloud;        // crop frame (DESIGN.md, Person crop), with colours
+  PointCloud cloud;        // crop frame (docs/design.md, Person crop), with colours
   cv::Mat crop_rgb;        // kCropHeight x kCropWidth CV_8UC3, R G B
   cv::Mat crop_depth;      // kCropHeight x kCropWidth CV_16UC1, millimetres, 0 = none
   cv::Mat crop_mask;       // kCropHeight x kCropWidth CV_8UC1, 255 = person

@@ -191,7 +191,7 @@ struct ProjectSummary {
 struct DetectorDetectionRow {
   int64_t frame_id = 0;
   int track = -1;  // index into the run's tracks, -1 = none (an unconfirmed track's detection)
-  PersonObservation observation;    // box, head top, centroid, distance, hands with confidence
+  PersonObservation observation;  // box, head top, centroid, distance, hands with confidence
   double score = 0.0;
   std::vector<uint8_t> silhouette;  // run-length encoded (detection::EncodeRunLength)
 };
@@ -224,8 +224,8 @@ struct RecordingImport {
   std::string fingerprint;  // identifies the folder's content, to make re-import a no-op
 };
 
-// The project database (DESIGN.md, Project database). One SQLite file, WAL mode, foreign keys on,
-// busy timeout, so the GUI and CLI jobs can share it.
+// The project database (docs/design.md, Project database). One SQLite file, WAL mode, foreign keys
+// on, busy timeout, so the GUI and CLI jobs can share it.
 //
 // Transaction rules: every public write method is one `BEGIN IMMEDIATE` transaction (a deferred one
 // that upgrades fails with SQLITE_BUSY_SNAPSHOT, which no timeout cures). Pending schema migrations

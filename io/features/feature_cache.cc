@@ -24,8 +24,8 @@
 #include <utility>
 #include <vector>
 
-#include "core/synth/random.h"
 #include "core/util/error.h"
+#include "core/util/random.h"
 
 namespace tessera {
 namespace fs = std::filesystem;
@@ -77,7 +77,7 @@ std::string SelectionKey(const std::vector<uint32_t>& samples) {
   if (samples.empty()) return "all";
   const std::string_view bytes(reinterpret_cast<const char*>(samples.data()),
                                samples.size() * sizeof(uint32_t));
-  return std::to_string(samples.size()) + " " + Hex(synth::Fnv1a(bytes), 16);
+  return std::to_string(samples.size()) + " " + Hex(Fnv1a(bytes), 16);
 }
 
 std::string CacheKey(const std::string& dataset_hash, const TessellationSet& set,
@@ -451,7 +451,7 @@ FeatureCache FeatureCache::OpenOrBuild(const fs::path& dataset_path, const Datas
   }
   Expected e;
   e.key = CacheKey(FileContentHash(dataset_path), set, preprocessing, options.samples);
-  e.path = options.cache_dir / ("features-" + Hex(synth::Fnv1a(e.key), 16) + ".f32cache");
+  e.path = options.cache_dir / ("features-" + Hex(Fnv1a(e.key), 16) + ".f32cache");
   e.rows = samples.size();
   e.columns = FeatureColumnCount(set);
   FeatureCache cache;

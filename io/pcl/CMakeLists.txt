@@ -1,15 +1,14 @@
 target_sources(tessera_io PRIVATE
   cloud_formats.cc
   grabber_reader.cc
-  pcd_file.cc
-  pcd_header.cc
   pcd_reader.cc
   pcl_people_detector.cc
   srl_files.cc
   srl_reader.cc
   srl_splits.cc
 )
-# PCL's headers are included by pcd_file.cc only (DESIGN.md, build pitfalls). Link the library files,
+# PCL's PCD headers are included by io/pcd/pcd_file.cc only (docs/design.md, Build pitfalls on
+# Debian 12); the include path below serves it too, as one target. Link the library files,
 # not PCL's imported targets: Debian's pcl_io target carries VTK's Qt 5 support, its include paths
 # and its libraries into everything that links tessera_io (tessera-studio uses Qt 6). The shared
 # libraries bring their own dependencies.
@@ -23,7 +22,7 @@ tessera_embed_text(TARGET tessera_pcl_people_svm OUTPUT ${CMAKE_CURRENT_BINARY_D
 add_dependencies(tessera_io tessera_pcl_people_svm)
 target_sources(tessera_io PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/pcl_people_svm.cc)
 # PCL's person_cluster.h includes its visualizer, hence VTK's headers, for that file only (found by
-# path: find_package(VTK) would bring VTK's Qt 5 targets, DESIGN.md's build pitfall).
+# path: find_package(VTK) would bring VTK's Qt 5 targets, docs/design.md's build pitfall).
 find_path(TESSERA_VTK_INCLUDE_DIR vtkSmartPointer.h PATH_SUFFIXES vtk-9.1 vtk-9.2 vtk-9.0 vtk
           REQUIRED)
 set_source_files_properties(pcl_people_detector.cc TARGET_DIRECTORY tessera_io PROPERTIES

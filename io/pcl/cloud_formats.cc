@@ -8,7 +8,7 @@
 
 #include "core/geometry/backprojection.h"
 #include "core/util/error.h"
-#include "io/pcl/pcd_file.h"
+#include "io/pcd/pcd_file.h"
 
 namespace tessera::cloud_formats {
 namespace {

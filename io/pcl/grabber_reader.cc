@@ -9,8 +9,8 @@
 
 #include "core/util/error.h"
 #include "io/image/image_header.h"
+#include "io/pcd/pcd_file.h"
 #include "io/pcl/cloud_formats.h"
-#include "io/pcl/pcd_file.h"
 #include "io/readers/format_readers.h"
 
 namespace tessera {

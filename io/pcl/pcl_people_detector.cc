@@ -1,5 +1,5 @@
-// The only file that includes PCL's people module (DESIGN.md, build pitfalls: heavy headers stay
-// in few translation units).
+// The only file that includes PCL's people module (docs/design.md, build pitfalls: heavy headers
+// stay in few translation units).
 #include "io/pcl/pcl_people_detector.h"
 
 #include <pcl/console/print.h>

@@ -12,7 +12,7 @@
 #include "core/util/error.h"
 #include "io/image/image_header.h"
 #include "io/image/png_file.h"
-#include "io/pcl/pcd_file.h"
+#include "io/pcd/pcd_file.h"
 #include "io/readers/recording.h"
 
 namespace tessera {
@@ -133,7 +133,8 @@ cv::Mat DecodeDepth(const fs::path& path, double depth_scale) {
   return depth;
 }
 
-// Tessera's colour is R, G, B (DESIGN.md); this is the one place where channel order is settled.
+// Tessera's colour is R, G, B (docs/design.md); this is the one place where channel order is
+// settled.
 int ToRgbCode(int channels, bool bgr) {
   switch (channels) {
     case 1:

@@ -42,7 +42,8 @@ std::vector<std::string_view> Split(std::string_view text, char separator);
 std::optional<double> ParseDouble(std::string_view text);
 std::optional<long> ParseLong(std::string_view text);
 
-// A path from an index file must stay inside the recording (DESIGN.md: paths relative to the root).
+// A path from an index file must stay inside the recording (docs/design.md: paths relative to the
+// root).
 std::optional<std::filesystem::path> RelativeInside(std::string_view text);
 
 }  // namespace tessera::readers

@@ -40,8 +40,8 @@ bool IsSafeIdentifier(const std::string& text) {
   return true;
 }
 
-// Characters a person code may contain besides the number (DESIGN.md, Persons: codes are used in
-// file names and SQL, so nothing that needs quoting).
+// Characters a person code may contain besides the number (docs/design.md, Persons: codes are used
+// in file names and SQL, so nothing that needs quoting).
 bool IsSafePrefix(const std::string& text) {
   if (text.size() > 32) return false;
   for (const char c : text) {

@@ -8,7 +8,7 @@
 #include "core/labels/label_rule.h"
 #include "core/util/error.h"
 #include "io/files/output_file.h"
-#include "io/pcl/pcd_file.h"
+#include "io/pcd/pcd_file.h"
 
 namespace tessera {
 namespace fs = std::filesystem;

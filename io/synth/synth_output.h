@@ -45,7 +45,7 @@ class SrlLayoutWriter {
  public:
   explicit SrlLayoutWriter(std::filesystem::path root);
 
-  // `crop` in the crop frame (DESIGN.md, Person crop). frame: 1-based within the sequence.
+  // `crop` in the crop frame (docs/design.md, Person crop). frame: 1-based within the sequence.
   void AddCrop(int person_number, int sequence, int frame, const PointCloud& crop,
                const CropPose& pose) const;
   // groundtruth.txt from `labels` (the annotators' majority), groundtruth_true.txt from the truth.

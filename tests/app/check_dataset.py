@@ -3,7 +3,7 @@
 sqlite3 only, no Tessera code. usage: check_dataset.py DATASET.h5 PROJECT.db SKIPPED_EMPTY
 
 Checks the sample count against the project's detections, the offsets against the clouds, every
-label against the majority of the project's votes (DESIGN.md's rule: at least 2 yes/no votes,
+label against the majority of the project's votes (docs/design.md's rule: at least 2 yes/no votes,
 1 yes, 0 no, -1 too few, -2 tie; adjudications and reference labels override; random_label is
 the seeded coin), and that the
 crops are centred on the person's axis with the feet at z = 0.
@@ -32,7 +32,7 @@ M64 = (1 << 64) - 1
 
 
 def control_coin(person, seed=0):
-    """random_label, DESIGN.md's control: FNV-1a of the code, then SplitMix64's finaliser."""
+    """random_label, docs/design.md's control: FNV-1a of the code, then SplitMix64's finaliser."""
     h = 0xCBF29CE484222325
     for c in person.encode():
         h = ((h ^ c) * 0x100000001B3) & M64

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
-#include "io/pcl/pcd_file.h"
+#include "io/pcd/pcd_file.h"
 #include "tests/app/cli_runner.h"
 #include "tests/support/test_support.h"
 

@@ -129,7 +129,7 @@ TEST_F(CliTrain, ClassifyRefusesDamagedModelsAndMissingInputs) {
       RunTessera("classify --model '" + good.string() + "' '" + (dir_ / "none.pcd").string() + "'"),
       "none.pcd");
   // An unreadable cloud behind a path of 16 characters or more once aborted with a double free
-  // (docs/reliability.md, Aggregates and exceptions); as a file and inside a folder.
+  // (docs/RELIABILITY.md, Aggregates and exceptions); as a file and inside a folder.
   const fs::path folder = dir_ / "clouds_with_a_long_name";
   fs::create_directories(folder);
   const fs::path truncated = folder / "abcdefghijkl.pcd";
@@ -188,7 +188,7 @@ TEST_F(CliTrain, EvaluateStoresAnExperimentWithPredictions) {
   EXPECT_EQ(ReadFileBytes(project_), after);
 }
 
-// Same seed, same numbers, whatever the thread count (DESIGN.md, Determinism): the results and
+// Same seed, same numbers, whatever the thread count (docs/design.md, Determinism): the results and
 // every stored prediction of two runs with 1 and 2 threads are equal.
 TEST_F(CliTrain, EvaluateGivesTheSameNumbersWithOneOrTwoThreads) {
   json results[2];

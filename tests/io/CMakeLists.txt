@@ -1,5 +1,6 @@
 add_subdirectory(db)
 add_subdirectory(readers)
+add_subdirectory(pcd)
 add_subdirectory(pcl)
 add_subdirectory(synth)
 add_subdirectory(dataset)

@@ -68,13 +68,13 @@ SceneFrame RenderScene(const std::vector<ScenePerson>& persons,
   out.frame.intrinsics = sensor.intrinsics;
   out.frame.camera_to_world = pose;
   if (noisy) {
-    synth::Rng rng(5);
+    Rng rng(5);
     synth::SensorFrame sensed = synth::ApplySensorModel(ideal, primitives, sensor, {}, rng);
     out.frame.depth = sensed.depth;
     out.frame.rgb = sensed.rgb;
   } else {
     out.frame.depth = ideal.depth.clone();
-    synth::Rng rng(5);
+    Rng rng(5);
     out.frame.rgb = synth::ApplySensorModel(ideal, primitives, sensor, {}, rng).rgb;
   }
   return out;

@@ -4,7 +4,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "core/synth/random.h"
+#include "core/util/random.h"
 
 namespace tessera {
 namespace {
@@ -38,7 +38,7 @@ TEST(HogBaseline, DescriptorIsTheRgbThenTheDepthHog) {
 
 // Vertical against horizontal bars: a linear SVM on HOG separates them.
 TEST(HogBaseline, LinearSvmSeparatesOrientedBarsAndChoosesC) {
-  synth::Rng rng(3);
+  Rng rng(3);
   cv::Mat features;
   std::vector<int> labels, groups;
   for (int i = 0; i < 60; ++i) {

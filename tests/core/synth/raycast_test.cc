@@ -6,9 +6,9 @@
 #include <cmath>
 #include <opencv2/core.hpp>
 
-#include "core/synth/random.h"
 #include "core/synth/raycast_shapes.h"
 #include "core/synth/sensor.h"
+#include "core/util/random.h"
 
 namespace tessera::synth {
 namespace {

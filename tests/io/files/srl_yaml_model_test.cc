@@ -8,7 +8,7 @@
 #include "core/classifier/classifier.h"
 #include "core/util/error.h"
 #include "io/files/model_file.h"
-#include "io/pcl/pcd_file.h"
+#include "io/pcd/pcd_file.h"
 #include "tests/support/test_support.h"
 
 namespace tessera {

@@ -3,8 +3,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/util/error.h"
+#include "io/pcd/pcd_file.h"
 #include "io/pcl/cloud_formats.h"
-#include "io/pcl/pcd_file.h"
 #include "io/readers/format_readers.h"
 #include "tests/io/pcl/pcl_fixtures.h"
 #include "tests/support/test_support.h"

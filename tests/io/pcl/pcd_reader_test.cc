@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "core/util/error.h"
-#include "io/pcl/pcd_file.h"
+#include "io/pcd/pcd_file.h"
 #include "io/readers/format_readers.h"
 #include "tests/io/pcl/pcl_fixtures.h"
 #include "tests/support/test_support.h"

@@ -13,7 +13,7 @@
 
 #include "core/geometry/backprojection.h"
 #include "core/geometry/floor_fit.h"
-#include "io/pcl/pcd_file.h"
+#include "io/pcd/pcd_file.h"
 #include "io/pcl/srl_files.h"
 #include "io/pcl/srl_splits.h"
 #include "io/readers/format_readers.h"

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "core/util/error.h"
-#include "io/pcl/pcd_file.h"
+#include "io/pcd/pcd_file.h"
 #include "io/pcl/srl_files.h"
 #include "io/pcl/srl_splits.h"
 #include "io/readers/format_readers.h"

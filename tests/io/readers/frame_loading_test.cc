@@ -7,7 +7,7 @@
 #include <string>
 
 #include "core/util/error.h"
-#include "io/pcl/pcd_file.h"
+#include "io/pcd/pcd_file.h"
 #include "io/readers/recording.h"
 #include "tests/io/readers/reader_fixtures.h"
 #include "tests/support/test_support.h"

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <string_view>
 
-namespace tessera::synth {
+namespace tessera {
 
 // splitmix64 step: the mixing function behind SeedFor and Rng's seeding.
 inline uint64_t Mix64(uint64_t x) {
@@ -85,4 +85,4 @@ class Rng {
   bool has_spare_ = false;
 };
 
-}  // namespace tessera::synth
+}  // namespace tessera

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "core/util/error.h"
-#include "io/pcl/pcd_layout.h"
+#include "io/pcd/pcd_layout.h"
 
 namespace tessera {
 namespace pcd_detail {

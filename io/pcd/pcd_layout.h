@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "io/pcl/pcd_file.h"
+#include "io/pcd/pcd_file.h"
 
 namespace tessera::pcd_detail {
 

@@ -1,4 +1,4 @@
-#include "io/pcl/pcd_file.h"
+#include "io/pcd/pcd_file.h"
 
 #include <gtest/gtest.h>
 

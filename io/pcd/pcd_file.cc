@@ -1,4 +1,4 @@
-// The only translation unit of io/ that includes PCL's PCD reader and writer (DESIGN.md, build
+// The only translation unit of io/ that includes PCL's PCD reader and writer (docs/design.md, build
 // pitfalls: pcd_io.h is heavy). Everything goes through pcl::PCLPointCloud2 so no point-type
 // templates are instantiated here.
 
@@ -13,7 +13,7 @@
 
 #include "core/util/error.h"
 #include "io/files/output_file.h"
-#include "io/pcl/pcd_layout.h"
+#include "io/pcd/pcd_layout.h"
 
 namespace tessera {
 namespace {
