@@ -37,7 +37,9 @@ int PersonLabel(int person, size_t attribute) {
   return static_cast<int>((static_cast<size_t>(person) + attribute) % 2);
 }
 
-void WriteDataset(const fs::path& path) {
+// `code` and `recording` name the persons and their recording (person_<n>, synthetic_rec).
+void WriteDataset(const fs::path& path, const std::string& code = "person_",
+                  const std::string& recording = "synthetic_rec") {
   DatasetHeader header;
   header.attributes = kAttributes;
   header.source_project = "test";
@@ -46,7 +48,7 @@ void WriteDataset(const fs::path& path) {
   std::vector<DatasetPerson> persons;
   for (int p = 0; p < kPersons; ++p) {
     DatasetPerson person;
-    person.code = "person_" + std::to_string(p);
+    person.code = code + std::to_string(p);
     person.subject = "subject_" + std::to_string(p);
     person.dataset = "synthetic";
     for (size_t a = 0; a < kAttributes.size(); ++a) {
@@ -62,7 +64,7 @@ void WriteDataset(const fs::path& path) {
     DatasetSample s;
     s.person = persons[static_cast<size_t>(i % kPersons)].code;
     s.recording_id = 1;
-    s.recording = "synthetic_rec";
+    s.recording = recording;
     s.sequence = 1 + i % 4;
     s.frame = 100 + i;
     s.distance = 0.6 + 0.1 * i;
@@ -165,7 +167,7 @@ bool Wrong(const std::string& attribute, int sample) {
   return attribute == "jacket" ? sample % 10 == 0 : sample % 3 == 0;
 }
 
-std::vector<PredictionRow> Predictions() {
+std::vector<PredictionRow> Predictions(const std::string& code = "person_") {
   std::vector<PredictionRow> rows;
   for (size_t a = 0; a < kAttributes.size(); ++a) {
     for (const std::string& cell : {kMainCell, std::string("hog/seq1-4")}) {
@@ -176,7 +178,7 @@ std::vector<PredictionRow> Predictions() {
           p.run = run;
           p.sample = i;
           p.attribute = kAttributes[a];
-          p.person_code = "person_" + std::to_string(i % kPersons);
+          p.person_code = code + std::to_string(i % kPersons);
           p.label = PersonLabel(i % kPersons, a);
           const bool wrong = cell == kMainCell ? Wrong(p.attribute, i) : i % 2 == 1;
           p.predicted = wrong ? 1 - p.label : p.label;
@@ -206,14 +208,14 @@ class ReportJob : public ::testing::Test {
 
   std::string AddExperiment(const std::string& name,
                             const std::map<std::string, double>& accuracy_of = {},
-                            const RoundsOf& rounds_of = {}) {
+                            const RoundsOf& rounds_of = {}, const std::string& code = "person_") {
     ExperimentRow row;
     row.name = name;
     row.kind = "evaluate";
     row.dataset_file = dataset_.string();
     row.results_json = Results(accuracy_of, rounds_of).dump();
     ProjectDatabase db = ProjectDatabase::Open(project_, ProjectDatabase::Access::kWrite);
-    db.AddExperiment(row, Predictions());
+    db.AddExperiment(row, Predictions(code));
     return name;
   }
 
@@ -289,6 +291,25 @@ TEST_F(ReportJob, WritesTablesChartsAndFailureSheets) {
   }
   EXPECT_TRUE(fs::exists(out / "charts/accuracy_distance.png"));
   EXPECT_TRUE(fs::exists(out / "charts/fig3_accuracy.png"));
+}
+
+// Names come from other people's files and projects: in the HTML each is text, never markup
+// (docs/RELIABILITY.md, Hostile names).
+TEST_F(ReportJob, EscapesHostileNamesInTheHtml) {
+  const std::string hostile = "<script>alert('x')</script>\"onload=\"&";
+  WriteDataset(dataset_, hostile + "_", hostile);
+  AddExperiment(hostile, {}, {}, hostile + "_");
+  const fs::path out = dir_ / "hostile";
+  Report(hostile, out);
+  const std::string html = ReadText(out / "report.html");
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+  EXPECT_EQ(html.find("\"onload"), std::string::npos);
+  EXPECT_EQ(html.find("'x'"), std::string::npos);
+  EXPECT_NE(html.find("&lt;script&gt;alert(&#39;x&#39;)&lt;/script&gt;&quot;onload=&quot;&amp;"),
+            std::string::npos);
+  // The names did reach the page: the title, and the failure sheets' persons and recording.
+  EXPECT_NE(html.find("<title>&lt;script&gt;"), std::string::npos);
+  EXPECT_NE(html.find("&lt;/script&gt;&quot;onload=&quot;&amp;_0"), std::string::npos);
 }
 
 TEST_F(ReportJob, ShowsTheMostConfidentMistakesOfTheMainCellOncePerSample) {
