@@ -13,6 +13,7 @@ option(TESSERA_BUILD_TESTS "Build the tests" ON)
 option(TESSERA_BUILD_BENCH "Build the benchmarks" ON)
 option(TESSERA_BUILD_STUDIO "Build the Qt desktop application" ON)
 option(TESSERA_WERROR "Treat warnings as errors" OFF)
+option(TESSERA_FUZZ "Build the libFuzzer targets of tests/fuzz (clang-16, the fuzz preset)" OFF)
 
 # Warnings apply to our own targets only; third-party headers come in as SYSTEM.
 # (-Wnull-dereference is left out: GCC 12 reports false positives inside libstdc++ at -O2.)
@@ -57,6 +58,9 @@ if(TESSERA_BUILD_TESTS)
   enable_testing()
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+if(TESSERA_FUZZ AND NOT TESSERA_BUILD_TESTS)  # with the tests, tests/ adds it
+  add_subdirectory(tests/fuzz)
 endif()
 if(TESSERA_BUILD_BENCH)
   find_package(benchmark REQUIRED)

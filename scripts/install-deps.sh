@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages Tessera needs. Idempotent, and silent when all are there.
+# Usage: scripts/install-deps.sh [fuzz]
 set -euo pipefail
 
 packages=(
@@ -10,6 +11,10 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth python3-numpy python3-h5py
 )
+# `install-deps.sh fuzz`: also clang-16 with libFuzzer (Debian's clang-14 cannot compile the tree).
+if [ "${1:-}" = fuzz ]; then
+  packages+=(clang-16 libclang-rt-16-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

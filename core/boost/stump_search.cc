@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "core/boost/parallel.h"
+#include "core/util/target_clones.h"
 
 namespace tessera::boost_internal {
 namespace {
@@ -131,9 +132,8 @@ std::pair<size_t, size_t> SplitRange(const ColumnScan& h) {
 // RealScore of every split k in [begin, end), as RealScore adds them (the missing branch's term
 // is the same for every k). Its square roots are most of a round; wider vectors take more of
 // them at once, each correctly rounded, so every CPU's clone gives the same scores.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void RealScores(ColumnScan& h,
-                                                                             size_t begin,
-                                                                             size_t end) {
+TESSERA_TARGET_CLONES("avx512f", "avx2", "default")
+void RealScores(ColumnScan& h, size_t begin, size_t end) {
   const double total_pos = h.left_pos[h.bins - 1], total_neg = h.left_neg[h.bins - 1];
   const double missing = std::sqrt(h.pos[kMissingCode] * h.neg[kMissingCode]);
   for (size_t k = begin; k < end; ++k) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstring>
 
+#include "core/util/target_clones.h"
+
 // Eight points per step in GCC's vector types, compiled three times (AVX-512, AVX2, SSE2) and
 // picked at load time by the CPU: the two divisions per point are what a wider vector speeds
 // up. The scalar definition divides integers; here the numerator and denominator (below 2^31)
@@ -67,8 +69,8 @@ TESSERA_INLINE void Block(const int32_t* rgb, size_t count, int32_t* hue, int32_
 
 }  // namespace
 
-__attribute__((target_clones("avx512f", "avx2", "default"))) void EncodeHueSaturation(
-    const int32_t* rgb, size_t count, int32_t* hue, int32_t* saturation) {
+TESSERA_TARGET_CLONES("avx512f", "avx2", "default")
+void EncodeHueSaturation(const int32_t* rgb, size_t count, int32_t* hue, int32_t* saturation) {
   for (size_t i = 0; i < count; i += kLanes) Block(rgb + i, count - i, hue + i, saturation + i);
 }
 

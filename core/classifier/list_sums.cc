@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/classifier/colour_codes.h"
+#include "core/util/target_clones.h"
 
 // The sums run in doubles, which the compiler may add in any order and several lanes at once
 // (this file is built with -fassociative-math, CMakeLists.txt): every term is an integer of at
@@ -170,9 +171,9 @@ TESSERA_KERNEL void SumRun(const GroupedPoints& p, uint32_t groups, size_t begin
 }  // namespace
 
 // Each list's points in runs of at most `chunk` (see the top of this file).
-__attribute__((target_clones("avx512f", "avx2", "default"))) void SumLists(
-    const GroupedPoints& p, uint32_t groups, const uint32_t* start, std::span<const uint32_t> lists,
-    size_t chunk, ListSums* sums) {
+TESSERA_TARGET_CLONES("avx512f", "avx2", "default")
+void SumLists(const GroupedPoints& p, uint32_t groups, const uint32_t* start,
+              std::span<const uint32_t> lists, size_t chunk, ListSums* sums) {
   for (const uint32_t list : lists) {
     ListSums& out = sums[list];
     out = ListSums{};

@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/util/target_clones.h"
+
 namespace tessera::detection {
 namespace {
 
@@ -22,10 +24,8 @@ struct RawGrid {
   std::vector<uint16_t> du, dv;
 };
 
-__attribute__((target_clones("avx2", "default"))) void ComputePoints(DepthGrid& g,
-                                                                     const RawGrid& raw,
-                                                                     double floor_margin,
-                                                                     double max_height) {
+TESSERA_TARGET_CLONES("avx2", "default")
+void ComputePoints(DepthGrid& g, const RawGrid& raw, double floor_margin, double max_height) {
   const Intrinsics& k = g.intrinsics;
   // Single precision throughout (the grid stores floats) and nothing looked up per pixel, so the
   // compiler runs the loop on vectors; a missing depth (NaN) gives NaN coordinates and an
@@ -67,8 +67,8 @@ __attribute__((target_clones("avx2", "default"))) void ComputePoints(DepthGrid& 
 
 // The nearest point of each step x step block: a person in front of the background keeps its
 // outline. Missing depth (NaN, 0) compares as infinitely far.
-__attribute__((target_clones("avx2", "default"))) void NearestOfBlocks(const cv::Mat& depth,
-                                                                       DepthGrid& g, RawGrid& raw) {
+TESSERA_TARGET_CLONES("avx2", "default")
+void NearestOfBlocks(const cv::Mat& depth, DepthGrid& g, RawGrid& raw) {
   constexpr float kInf = std::numeric_limits<float>::infinity();
   const int step = g.step;
   if (step == 2 && depth.cols % 2 == 0 && depth.rows % 2 == 0) {
@@ -271,8 +271,7 @@ DepthGrid MakeDepthGrid(const cv::Mat& depth, const Intrinsics& intrinsics,
   return grid;
 }
 
-__attribute__((target_clones("avx2", "default"))) void RemoveFlyingPixels(DepthGrid& g,
-                                                                          int min_neighbours) {
+TESSERA_TARGET_CLONES("avx2", "default") void RemoveFlyingPixels(DepthGrid& g, int min_neighbours) {
   // A copy with a border of NaN: every pixel has 8 neighbours to compare, none needs a test.
   const size_t w = static_cast<size_t>(g.width) + 2;
   std::vector<float> padded(w * (static_cast<size_t>(g.height) + 2), kNan);
@@ -295,9 +294,8 @@ __attribute__((target_clones("avx2", "default"))) void RemoveFlyingPixels(DepthG
   }
 }
 
-__attribute__((target_clones("avx2", "default"))) std::vector<size_t> FillHoles(DepthGrid& g,
-                                                                                int radius,
-                                                                                double spread) {
+TESSERA_TARGET_CLONES("avx2", "default")
+std::vector<size_t> FillHoles(DepthGrid& g, int radius, double spread) {
   static const SortNetwork network;
   const Integral measured(g);
   std::vector<size_t> holes;

@@ -198,6 +198,10 @@ AttributeModel ReadSrlYamlModel(const fs::path& path) {
     file.open(path.string(), cv::FileStorage::READ);
   } catch (const cv::Exception& e) {
     reader.Fail("OpenCV cannot read it as YAML (" + e.err + ")");
+  } catch (const std::exception& e) {
+    // OpenCV's parser lets std::length_error out of some damaged files (found by fuzzing,
+    // docs/RELIABILITY.md, Fuzzing).
+    reader.Fail(std::string("OpenCV cannot read it as YAML (") + e.what() + ")");
   }
   if (!file.isOpened()) reader.Fail("OpenCV cannot read it as YAML");
   AttributeModel model;
@@ -215,6 +219,10 @@ AttributeModel ReadSrlYamlModel(const fs::path& path) {
     reader.Fail(e.err);
   } catch (const std::invalid_argument& e) {
     reader.Fail(e.what());
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    reader.Fail(std::string("OpenCV cannot read it (") + e.what() + ")");
   }
   const std::string category = static_cast<std::string>(file["category"]);
   model.attribute = AttributeOfCategory(category.empty() ? path.stem().string() : category);

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <climits>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -46,6 +47,38 @@ struct RawHeader {
   std::uintmax_t data_offset = 0;
 };
 
+// PCL's header parser does not stop at DATA: it goes on while lines look like header lines, so a
+// second DATA or POINTS line after the first would make PCL read a body other than the one
+// checked here (found by fuzzing: a small file PCL then decompressed into 1.7 GB;
+// docs/RELIABILITY.md, Fuzzing). Such a file is refused. Binary data right after DATA is read as
+// PCL reads it, as text lines: skipped while empty or starting with '#', then the first line that
+// is no header line ends the header.
+void CheckNoHeaderAfterData(const fs::path& path, std::istream& in) {
+  static constexpr std::array<const char*, 11> kPclKeys = {
+      "VERSION", "FIELDS", "COLUMNS",   "SIZE",   "TYPE", "COUNT",
+      "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+  // Token by token, not line by line: binary data may hold no newline for megabytes.
+  for (int c = in.get(); c != std::char_traits<char>::eof(); c = in.get()) {
+    if (c == ' ' || c == '\t' || c == '\r' || c == '\n') continue;
+    if (c == '#') {
+      in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+      continue;
+    }
+    std::string token(1, static_cast<char>(c));
+    while (token.size() < 16 && (c = in.peek()) != std::char_traits<char>::eof() && c != ' ' &&
+           c != '\t' && c != '\r' && c != '\n') {
+      token += static_cast<char>(in.get());
+    }
+    for (const char* key : kPclKeys) {
+      if (token.rfind(key, 0) == 0) {
+        throw InputError(path, "malformed PCD header: a " + std::string(key) +
+                                   " line after DATA (PCL would read it as the header)");
+      }
+    }
+    return;
+  }
+}
+
 RawHeader ReadRawHeader(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "cannot be opened");
@@ -64,6 +97,7 @@ RawHeader ReadRawHeader(const fs::path& path) {
     raw.values[key] = Tokens(tokens.begin() + 1, tokens.end());
     if (key == "DATA") {
       raw.data_offset = offset;
+      CheckNoHeaderAfterData(path, in);
       return raw;
     }
   }
@@ -200,6 +234,12 @@ void CheckDataSize(const fs::path& path, const PcdLayout& layout) {
   if (sizes[1] != need) {
     throw InputError(path, "corrupt: the compressed block holds " + std::to_string(sizes[1]) +
                                " bytes, the header declares " + std::to_string(need));
+  }
+  // LZF turns at most 3 bytes into 264 (a back reference), so a block that claims more than 88
+  // times its size cannot be real; without this, PCL allocates whatever it claims.
+  if (static_cast<std::uintmax_t>(sizes[1]) > 88 * static_cast<std::uintmax_t>(sizes[0]) + 264) {
+    throw InputError(path, "corrupt: " + std::to_string(sizes[0]) +
+                               " compressed bytes cannot hold " + std::to_string(sizes[1]));
   }
   if (have - sizeof(sizes) < sizes[0]) {
     throw InputError(path, "truncated: the compressed block needs " + std::to_string(sizes[0]) +

@@ -39,6 +39,10 @@ json ParseJson(const std::string& text, const std::string& where) {
     return json::parse(text);
   } catch (const json::parse_error& error) {
     throw InputError(where, "not valid JSON (at byte " + std::to_string(error.byte) + ")");
+  } catch (const json::exception&) {
+    // A number beyond double's range is an out_of_range error, not a parse error (found by
+    // fuzzing, docs/RELIABILITY.md, Fuzzing).
+    throw InputError(where, "not valid JSON (a number out of range)");
   }
 }
 

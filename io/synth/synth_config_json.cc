@@ -500,6 +500,8 @@ json ParseConfig(const std::string& text, const std::filesystem::path& path) {
     std::string what = error.what();
     if (const size_t tag = what.find("] "); tag != std::string::npos) what = what.substr(tag + 2);
     throw InputError(path, "not valid JSON: " + what);
+  } catch (const json::exception&) {
+    throw InputError(path, "not valid JSON: a number out of range");  // docs/RELIABILITY.md
   }
 }
 

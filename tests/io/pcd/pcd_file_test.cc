@@ -150,6 +150,32 @@ const char* const kGoodHeader =
     "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
     "WIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n1 2 3\n4 5 6\n";
 
+// Found by fuzzing (docs/RELIABILITY.md, Fuzzing): PCL goes on parsing header lines after DATA,
+// so a second header there made it read a body nothing had checked.
+TEST(PcdFile, HeaderLinesAfterDataAreRefused) {
+  TempDir dir;
+  const std::string second =
+      "# comment\n\nPOINTS 2000000000\nDATA binary_compressed\n" + std::string(16, '\xff');
+  WriteText(dir / "two.pcd",
+            std::string(kGoodHeader).substr(0, std::string(kGoodHeader).find("1 2 3")) + second);
+  ExpectInputError([&] { ReadPcd(dir / "two.pcd"); }, dir / "two.pcd", "POINTS line after DATA");
+}
+
+// A compressed block claiming more than LZF can expand its bytes into is refused before PCL
+// allocates it.
+TEST(PcdFile, ACompressedBlockClaimingTooMuchIsRefused) {
+  TempDir dir;
+  std::string header = std::string(kGoodHeader).substr(0, std::string(kGoodHeader).find("DATA"));
+  header.replace(header.find("WIDTH 2"), 7, "WIDTH 50000000");
+  header.replace(header.find("POINTS 2"), 8, "POINTS 50000000");
+  const uint32_t sizes[2] = {16, 50000000u * 12u};
+  std::string bytes = header + "DATA binary_compressed\n";
+  bytes.append(reinterpret_cast<const char*>(sizes), sizeof(sizes));
+  bytes.append(16, '\x1f');
+  WriteFileBytes(dir / "big.pcd", bytes);
+  ExpectInputError([&] { ReadPcd(dir / "big.pcd"); }, dir / "big.pcd", "cannot hold");
+}
+
 TEST(PcdFile, ReadsAHandWrittenAsciiFile) {
   TempDir dir;
   WriteText(dir / "hand.pcd", kGoodHeader);

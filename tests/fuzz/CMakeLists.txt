@@ -1,0 +1,26 @@
+# One fuzz target per reader (docs/RELIABILITY.md, Fuzzing). With TESSERA_FUZZ (the fuzz preset,
+# clang-16) they are libFuzzer executables that scripts/fuzz.sh runs; in the ordinary build each
+# is a replay test over its seed corpus and the inputs of past findings.
+set(TESSERA_FUZZ_TARGETS pcd vote_csv synth_config model_file srl_files image_header grabber_xml
+    recordings)
+if(TESSERA_FUZZ)
+  add_custom_target(tessera_fuzzers)
+endif()
+foreach(name IN LISTS TESSERA_FUZZ_TARGETS)
+  if(TESSERA_FUZZ)
+    add_executable(${name}_fuzz ${name}_fuzz.cc)
+    target_link_options(${name}_fuzz PRIVATE -fsanitize=fuzzer)
+    add_dependencies(tessera_fuzzers ${name}_fuzz)
+    set(target ${name}_fuzz)
+  else()
+    add_executable(${name}_replay ${name}_fuzz.cc replay_main.cc)
+    add_test(NAME fuzz_replay.${name}
+             COMMAND ${name}_replay ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}
+                     ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+    set_tests_properties(fuzz_replay.${name} PROPERTIES LABELS io)
+    set(target ${name}_replay)
+  endif()
+  target_link_libraries(${target} PRIVATE tessera_io)
+  target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR})
+  tessera_target_warnings(${target})
+endforeach()
