@@ -101,7 +101,7 @@ TEST_F(ImportJobTest, AFolderOfRecordingsImportsEachOfThem) {
   WriteTumFixture(dir_ / "lab/b_tum", 3);
   WriteTumFixture(dir_ / "lab/a_tum", 2);
   fs::create_directories(dir_ / "lab/notes");
-  testing::WriteFileBytes(dir_ / "lab/notes/todo.md", "nothing to import\n");
+  testing::WriteFileBytes(dir_ / "lab/notes/readme.md", "nothing to import\n");
   const ImportResult result = RunImport(Options({dir_ / "lab"}), progress_);
   ASSERT_EQ(result.recordings.size(), 2u);
   EXPECT_EQ(result.recordings[0].path.filename(), "a_tum");
@@ -137,7 +137,7 @@ TEST_F(ImportJobTest, ASynthOutputImportsItsRecordingsNotItsSrlLayout) {
 TEST_F(ImportJobTest, AFolderWithoutRecordingsIsOneError) {
   fs::create_directories(dir_ / "lab/empty");
   fs::create_directories(dir_ / "lab/notes");
-  testing::WriteFileBytes(dir_ / "lab/notes/todo.md", "nothing\n");
+  testing::WriteFileBytes(dir_ / "lab/notes/readme.md", "nothing\n");
   try {
     RunImport(Options({dir_ / "lab"}), progress_);
     FAIL() << "expected an error";

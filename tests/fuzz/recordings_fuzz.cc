@@ -21,11 +21,6 @@ std::string Slurp(const fs::path& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-void Put(const fs::path& path, const uint8_t* data, size_t size) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
-}
-
 const std::vector<Fixture>& Fixtures() {
   static const std::vector<Fixture> fixtures = [] {
     const fs::path tum = fuzz::WorkDir() / "tum", ours = fuzz::WorkDir() / "tessera";
@@ -46,7 +41,7 @@ const std::vector<Fixture>& Fixtures() {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const ReaderOptions options;
   for (const Fixture& f : Fixtures()) {
-    Put(f.folder / f.file, data, size);
+    fuzz::WriteInput((f.folder.filename() / f.file).string(), data, size);
     fuzz::Refusable([&] {
       if (f.folder.filename() == "tum") {
         IndexTum(f.folder, options);
