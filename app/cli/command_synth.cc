@@ -36,6 +36,7 @@ void RegisterSynth(CLI::App& app, Context& context) {
     std::string config, out;
     std::optional<uint64_t> seed;
     bool persons_only = false;
+    bool discard_partial = false;
     int threads = 0;
   };
   auto args = std::make_shared<Args>();
@@ -47,6 +48,8 @@ void RegisterSynth(CLI::App& app, Context& context) {
                 "write the population, votes and groundtruth.txt without rendering");
   cmd->add_option("--threads", args->threads,
                   "recordings rendered at once (default: one per core)");
+  cmd->add_flag("--discard-partial", args->discard_partial,
+                "remove <out>.partial, left by an interrupted run, and start again");
   cmd->add_flag("--json", context.json, "print the result as JSON");
   cmd->add_flag("-q,--quiet", context.quiet, "print nothing but errors");
   cmd->callback([&context, args] {
@@ -56,6 +59,7 @@ void RegisterSynth(CLI::App& app, Context& context) {
     options.seed = args->seed;
     options.persons_only = args->persons_only;
     options.threads = args->threads;
+    options.discard_partial = args->discard_partial;
     const SynthResult result = [&] {
       TerminalProgress progress(context);
       return RunSynth(options, progress, context.stop.get_token());

@@ -36,7 +36,8 @@ void RequireNewName(const EvaluateOptions& options, const std::string& name) {
   const ProjectDatabase db = ProjectDatabase::Open(options.project, ProjectDatabase::Access::kRead);
   for (const ExperimentRow& e : db.Experiments()) {
     if (e.name == name) {
-      throw InputError(options.project, "there is already an experiment named '" + name + "'");
+      throw InputError(options.project, "there is already an experiment named '" + name +
+                                            "'; choose another --name");
     }
   }
 }

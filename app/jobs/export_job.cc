@@ -229,6 +229,8 @@ void DescribeExportOptions(ExportOptions& o, JobOptions& out) {
   out.Integer("--min-votes", o.min_votes, "yes/no votes a label needs");
   out.Flag("--blur-faces", o.blur_faces, "blur the head region of RGB crops and colours");
   out.Flag("--force", o.force, "replace an existing file once the new one is complete");
+  out.Flag("--discard-partial", o.discard_partial,
+           "SRL layout: remove <out>.partial, left by an interrupted run, and start again");
   out.Integer("--threads", o.threads, "frames decoded at once (0: one per core)");
   out.Integer("--gzip", o.gzip_level, "gzip level 0-9");
 }

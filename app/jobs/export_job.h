@@ -34,8 +34,9 @@ struct ExportOptions {
   std::vector<std::string> attributes;  // empty: all of the project
   int min_votes = 2;
   bool blur_faces = false;
-  bool force = false;  // replace an existing output (only once the new one is complete)
-  int threads = 0;     // frames decoded at once; 0 = one per core
+  bool force = false;            // replace an existing output (only once the new one is complete)
+  bool discard_partial = false;  // SRL layout: remove `<out>.partial` left by a killed run
+  int threads = 0;               // frames decoded at once; 0 = one per core
   int gzip_level = 1;
   CutOutParams cut_out;
 

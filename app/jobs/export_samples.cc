@@ -6,6 +6,7 @@
 #include "core/geometry/person_sample.h"
 #include "core/util/error.h"
 #include "io/files/output_file.h"
+#include "io/files/temporary_files.h"
 #include "io/pcd/pcd_file.h"
 #include "io/readers/recording.h"
 #include "io/synth/synth_output.h"
@@ -121,10 +122,9 @@ void ExportSrlLayout(const ExportOptions& options, const ExportPlan& plan,
                      const std::vector<DatasetPerson>& persons,
                      const std::vector<AttributeLabels>& labels, ProgressSink& progress,
                      std::stop_token stop, ExportResult& result) {
-  const fs::path partial = options.out.string() + ".partial";
+  const fs::path partial =
+      ClaimPartialFolder(options.out, options.discard_partial, "--discard-partial");
   std::error_code ec;
-  if (fs::exists(partial, ec))
-    throw InputError(partial, "exists (an interrupted export?); remove it or choose another name");
   std::map<std::string, int> number;  // SRL numbers persons from 1 in code order
   for (const DatasetPerson& p : persons)
     number.emplace(p.code, static_cast<int>(number.size()) + 1);
@@ -162,7 +162,7 @@ void ExportSrlLayout(const ExportOptions& options, const ExportPlan& plan,
     }
     writer.WriteGroundtruth(rows);
     WriteTextFile(partial / "persons.txt", listing);
-    fs::rename(partial, options.out);
+    FinishPartialFolder(partial, options.out);
   } catch (...) {
     fs::remove_all(partial, ec);
     throw;

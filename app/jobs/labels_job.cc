@@ -31,9 +31,7 @@ std::vector<LabelDecision> Decisions(const std::vector<Decision>& rows,
   return decisions;
 }
 
-}  // namespace
-
-LabelInputs LoadLabelInputs(const ProjectDatabase& db, const std::vector<std::string>& attributes,
+LabelInputs ReadLabelInputs(const ProjectDatabase& db, const std::vector<std::string>& attributes,
                             int min_votes) {
   if (min_votes < 1) {
     throw InputError(std::string("--min-votes"),
@@ -66,6 +64,17 @@ LabelInputs LoadLabelInputs(const ProjectDatabase& db, const std::vector<std::st
   inputs.adjudications = Decisions(db.Adjudications(), chosen);
   inputs.reference_labels = Decisions(db.ReferenceLabels(), chosen);
   inputs.ground_truth = Decisions(db.GroundTruthAttributes(), chosen);
+  return inputs;
+}
+
+}  // namespace
+
+LabelInputs LoadLabelInputs(const ProjectDatabase& db, const std::vector<std::string>& attributes,
+                            int min_votes) {
+  // Attributes, persons, votes and decisions from one snapshot: a vote committed between two of
+  // the reads would otherwise name a person the list does not hold (docs/RELIABILITY.md).
+  LabelInputs inputs;
+  db.ReadSnapshot([&] { inputs = ReadLabelInputs(db, attributes, min_votes); });
   return inputs;
 }
 

@@ -2,13 +2,13 @@
 
 #include <cctype>
 #include <cstdio>
-#include <random>
 #include <stdexcept>
 #include <system_error>
 
 #include "app/jobs/report_parts.h"
 #include "core/util/error.h"
 #include "io/files/output_file.h"
+#include "io/files/temporary_files.h"
 
 namespace tessera {
 namespace {
@@ -37,30 +37,6 @@ void CheckOutDir(const fs::path& out, bool force) {
   if (!fs::exists(out, ec)) return;
   if (!force) throw InputError(out, "already exists (--force replaces it)");
   if (!fs::is_directory(out, ec)) throw InputError(out, "exists and is not a folder");
-}
-
-fs::path Sibling(const fs::path& out, const std::string& what) {
-  std::random_device rd;
-  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
-  return parent / ("." + out.filename().string() + "." + what + "-" + std::to_string(rd()));
-}
-
-// The finished folder takes the old one's place; the old one goes only once the new one is in.
-void MoveIntoPlace(const fs::path& temp, const fs::path& out) {
-  std::error_code ec;
-  if (!fs::exists(out, ec)) {
-    fs::rename(temp, out);
-    return;
-  }
-  const fs::path old = Sibling(out, "old");
-  fs::rename(out, old);
-  try {
-    fs::rename(temp, out);
-  } catch (...) {
-    fs::rename(old, out, ec);
-    throw;
-  }
-  fs::remove_all(old, ec);
 }
 
 json ExperimentJson(const report::Experiment& e) {
@@ -230,10 +206,11 @@ ReportResult RunReport(const ReportOptions& options, ProgressSink& progress,
   progress.Report("reading the dataset file", 0, 0);
   const report::Dataset dataset = report::OpenDataset(e);
   json doc = ReportJson(e, dataset);
-  const fs::path temp = Sibling(out, "partial");
+  RemoveStaleTemporaries(out);
+  const fs::path temp = TemporarySibling(out, "partial");
   try {
     WriteReport(e, db, dataset, options, doc, temp, progress, stop);
-    MoveIntoPlace(temp, out);
+    ReplaceWith(temp, out);
   } catch (...) {
     std::error_code ec;
     fs::remove_all(temp, ec);

@@ -14,6 +14,7 @@
 #include "core/synth/synth_recording.h"
 #include "core/util/error.h"
 #include "io/files/output_file.h"
+#include "io/files/temporary_files.h"
 #include "io/synth/synth_config_json.h"
 #include "io/synth/synth_output.h"
 #include "io/writers/tessera_recording_writer.h"
@@ -37,19 +38,11 @@ CutOutParams SrlCutOut() {
   return p;
 }
 
-fs::path PartialFolder(const fs::path& out) { return out.string() + ".partial"; }
-
 void CheckOutputFolder(const fs::path& out) {
   std::error_code ec;
   if (fs::exists(out, ec)) throw InputError(out, "exists already; choose a new folder");
   const fs::path parent = fs::absolute(out).parent_path();
   if (!fs::is_directory(parent, ec)) throw InputError(out, "its folder does not exist");
-  // Never removed unasked: it may be another run's work in progress, or a folder of the user's.
-  if (fs::exists(PartialFolder(out), ec)) {
-    throw InputError(
-        PartialFolder(out),
-        "exists (an interrupted or running synth?); remove it or choose another --out");
-  }
 }
 
 TesseraRecordingHeader HeaderOf(const synth::RecordingScene& scene,
@@ -242,10 +235,11 @@ SynthResult RunSynth(const SynthOptions& options, ProgressSink& progress, std::s
           ? std::vector<synth::RecordingPlan>{}
           : synth::PlanRecordings(config, population, SeedFor(result.seed, {kRecordingsSeed}));
 
-  const fs::path partial = PartialFolder(options.out);
+  const fs::path partial =
+      ClaimPartialFolder(options.out, options.discard_partial, "--discard-partial");
   std::error_code ec;
   try {
-    fs::create_directories(partial / "recordings");
+    MakeFolders(partial / "recordings");
     WritePersonsJson(partial / "persons.json", population);
     WriteVotesCsv(partial / "votes.csv", votes);
     std::optional<SrlLayoutWriter> srl;
@@ -261,7 +255,7 @@ SynthResult RunSynth(const SynthOptions& options, ProgressSink& progress, std::s
     WriteManifest(partial / "synth.json", options, config, result);
     // rename() would replace an empty folder that appeared meanwhile: look again first.
     if (fs::exists(options.out, ec)) throw InputError(options.out, "appeared while generating");
-    fs::rename(partial, options.out);
+    FinishPartialFolder(partial, options.out);
   } catch (...) {
     fs::remove_all(partial, ec);
     throw;

@@ -17,6 +17,7 @@ struct SynthOptions {
   std::optional<uint64_t> seed;  // overrides the config's seed
   bool persons_only = false;     // population, votes and groundtruth.txt only; no rendering
   int threads = 0;               // recordings rendered at once; 0 = one per core
+  bool discard_partial = false;  // remove `<out>.partial` left by a killed run
 
   // Throws InputError naming the option that is wrong.
   void Check() const;

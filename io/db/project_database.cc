@@ -1,6 +1,7 @@
 #include "io/db/project_database.h"
 
 #include <sqlite3.h>
+#include <sys/statvfs.h>
 
 #include <array>
 #include <fstream>
@@ -66,6 +67,9 @@ int CheckTesseraSchema(sqlite3* db, const fs::path& path) {
     application_id = sqlite::IntPragma(db, "application_id");
     version = sqlite::IntPragma(db, "user_version");
   } catch (const InputError& error) {
+    // A full or failing disk is not the file's fault: said as it is.
+    const int code = sqlite3_errcode(db) & 0xff;
+    if (code == SQLITE_IOERR || code == SQLITE_FULL) throw;
     throw InputError(path, std::string("not a Tessera project (") + error.what() + ")");
   }
   if (application_id != db::kApplicationId) {
@@ -104,6 +108,11 @@ sqlite::Connection MigratedCopy(sqlite3* file, int version) {
   db::ApplyMigrations(copy.get(), version, db::LatestSchemaVersion());
   transaction.Commit();
   return copy;
+}
+
+bool OnReadOnlyFilesystem(const fs::path& path) {
+  struct statvfs info {};
+  return ::statvfs(path.c_str(), &info) == 0 && (info.f_flag & ST_RDONLY) != 0;
 }
 
 void RemoveDatabaseFiles(const fs::path& path) noexcept {
@@ -165,6 +174,11 @@ void ProjectDatabase::Create(const fs::path& path) {
 
 ProjectDatabase ProjectDatabase::Open(const fs::path& path, Access access) {
   CheckIsSqliteFile(path);
+  // A project in WAL mode is not even readable without its -shm file, which a read-only
+  // filesystem cannot hold; SQLite would only say it cannot open the file.
+  if (OnReadOnlyFilesystem(path)) {
+    throw InputError(path, "is on a read-only filesystem; copy the project somewhere writable");
+  }
   // Read handles open read-write too (but query_only): a read-only connection cannot remove the
   // -wal/-shm files when it closes. SQLite falls back to read-only for a write-protected file.
   auto file = sqlite::Open(path, SQLITE_OPEN_READWRITE);
@@ -237,6 +251,11 @@ void ProjectDatabase::Write(const std::function<void()>& body) {
   transaction.Commit();
   migrated_ = true;
   if (snapshot_ != nullptr) sqlite::ConnectionCloser()(std::exchange(snapshot_, nullptr));
+}
+
+void ProjectDatabase::ReadSnapshot(const std::function<void()>& body) const {
+  const sqlite::ReadTransaction snapshot(reader());
+  body();
 }
 
 int64_t ProjectDatabase::DataVersion() const { return sqlite::IntPragma(db_, "data_version"); }

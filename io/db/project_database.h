@@ -250,6 +250,10 @@ class ProjectDatabase {
   const std::filesystem::path& path() const { return path_; }
   int SchemaVersion() const;  // of the file as opened (before pending migrations)
 
+  // Runs `body`, whose reads then all see one snapshot of the project: writers that commit
+  // meanwhile are seen by none or all of them (labels from votes, persons and decisions).
+  void ReadSnapshot(const std::function<void()>& body) const;
+
   // --- recordings and frames ---
   // Stores the recording, its frames, persons, tracks, ground-truth detections and hands,
   // reference labels and true attributes in one transaction. Refuses (InputError) a person code

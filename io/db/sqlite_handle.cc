@@ -10,9 +10,12 @@
 namespace tessera::sqlite {
 namespace {
 
-// Codes that mean the file itself is wrong (or not the user's to write): the user can fix those.
+// Codes that mean the file itself is wrong, not the user's to write, or on a full disk: the user
+// can fix those.
 bool IsUserCaused(int rc) {
   switch (rc & 0xff) {
+    case SQLITE_FULL:
+    case SQLITE_IOERR:
     case SQLITE_NOTADB:
     case SQLITE_CORRUPT:
     case SQLITE_READONLY:
@@ -38,6 +41,8 @@ void Throw(sqlite3* db, int rc, std::string_view context) {
   what += ": ";
   what += db != nullptr ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
   if ((rc & 0xff) == SQLITE_BUSY) what += " (another program holds the project for too long)";
+  // A write-ahead log or its index that cannot grow shows as an I/O error, not as SQLITE_FULL.
+  if ((rc & 0xff) == SQLITE_IOERR) what += " (is the disk full?)";
   const char* file = db != nullptr ? sqlite3_db_filename(db, "main") : nullptr;
   if (IsUserCaused(rc) && file != nullptr && *file != '\0')
     throw InputError(std::string(file), what);
@@ -73,11 +78,8 @@ Connection OpenMemory() {
 void Exec(sqlite3* db, const std::string& sql) {
   char* message = nullptr;
   const int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &message);
-  if (rc != SQLITE_OK) {
-    const std::string what = message != nullptr ? message : sqlite3_errstr(rc);
-    sqlite3_free(message);
-    Throw(db, rc, "running SQL (" + what + ")");
-  }
+  sqlite3_free(message);  // the same text as sqlite3_errmsg, which Throw adds
+  if (rc != SQLITE_OK) Throw(db, rc, "running SQL");
 }
 
 int64_t IntPragma(sqlite3* db, std::string_view name) {
@@ -208,6 +210,17 @@ Transaction::~Transaction() {
 void Transaction::Commit() {
   Exec(db_, "COMMIT");
   open_ = false;
+}
+
+ReadTransaction::ReadTransaction(sqlite3* db) : db_(db) {
+  if (sqlite3_get_autocommit(db_) == 0) return;
+  Exec(db_, "BEGIN");
+  open_ = true;
+}
+
+ReadTransaction::~ReadTransaction() {
+  if (open_ && sqlite3_get_autocommit(db_) == 0)
+    sqlite3_exec(db_, "COMMIT", nullptr, nullptr, nullptr);
 }
 
 }  // namespace tessera::sqlite

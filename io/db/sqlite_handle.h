@@ -108,4 +108,19 @@ class Transaction {
   bool open_ = true;
 };
 
+// A deferred `BEGIN` for reads only: every query until the end sees one snapshot of the file (in
+// WAL mode, the commits before its first read), however many writers commit meanwhile. Nested
+// use (already inside a transaction) does nothing. Ended on destruction.
+class ReadTransaction {
+ public:
+  explicit ReadTransaction(sqlite3* db);
+  ReadTransaction(const ReadTransaction&) = delete;
+  ReadTransaction& operator=(const ReadTransaction&) = delete;
+  ~ReadTransaction();
+
+ private:
+  sqlite3* db_;
+  bool open_ = false;
+};
+
 }  // namespace tessera::sqlite

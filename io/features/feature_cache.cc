@@ -18,7 +18,6 @@
 #include <deque>
 #include <mutex>
 #include <numeric>
-#include <random>
 #include <stdexcept>
 #include <thread>
 #include <utility>
@@ -26,6 +25,7 @@
 
 #include "core/util/error.h"
 #include "core/util/random.h"
+#include "io/files/temporary_files.h"
 
 namespace tessera {
 namespace fs = std::filesystem;
@@ -409,9 +409,8 @@ void WriteCacheFile(const fs::path& temp, const Expected& e, const BuildInputs& 
 }
 
 void Build(const Expected& e, const BuildInputs& in) {
-  std::random_device random;
-  const fs::path temp = e.path.parent_path() /
-                        ("." + e.path.filename().string() + ".partial-" + std::to_string(random()));
+  RemoveStaleTemporaries(e.path);
+  const fs::path temp = TemporarySibling(e.path, "partial");
   try {
     WriteCacheFile(temp, e, in);
     if (::rename(temp.c_str(), e.path.c_str()) != 0) {
@@ -423,11 +422,13 @@ void Build(const Expected& e, const BuildInputs& in) {
   }
 }
 
-void MakeCacheFolder(const fs::path& folder) {
+// Whether the folder was created now (and so is removed again if the first build fails).
+bool MakeCacheFolder(const fs::path& folder) {
   if (folder.empty()) throw InputError("feature cache", "no cache folder given");
   std::error_code ec;
-  fs::create_directories(folder, ec);
+  const bool created = fs::create_directories(folder, ec);
   if (ec) throw InputError(folder, "cannot create the feature cache folder: " + ec.message());
+  return created;
 }
 
 }  // namespace
@@ -438,7 +439,7 @@ FeatureCache FeatureCache::OpenOrBuild(const fs::path& dataset_path, const Datas
                                        const Options& options, ProgressSink& progress,
                                        const std::stop_token& stop) {
   if (options.threads < 0) throw std::invalid_argument("FeatureCache: threads must be >= 0");
-  MakeCacheFolder(options.cache_dir);
+  const bool created_folder = MakeCacheFolder(options.cache_dir);
   std::vector<uint32_t> samples = options.samples;
   if (samples.empty()) {
     samples.resize(dataset.size());
@@ -459,7 +460,13 @@ FeatureCache FeatureCache::OpenOrBuild(const fs::path& dataset_path, const Datas
     const int threads = options.threads > 0
                             ? options.threads
                             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    Build(e, {dataset, samples, set, preprocessing, threads, progress, stop});
+    try {
+      Build(e, {dataset, samples, set, preprocessing, threads, progress, stop});
+    } catch (...) {
+      std::error_code ec;
+      if (created_folder) fs::remove(options.cache_dir, ec);  // only if still empty
+      throw;
+    }
     if (!cache.impl_->TryOpen(e)) {
       throw InputError(e.path, "the feature cache just written does not read back");
     }

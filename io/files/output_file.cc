@@ -4,11 +4,11 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <random>
 #include <sstream>
 #include <system_error>
 
 #include "core/util/error.h"
+#include "io/files/temporary_files.h"
 
 namespace tessera {
 namespace fs = std::filesystem;
@@ -38,10 +38,8 @@ void CheckOutputPath(const fs::path& path) {
 
 void WriteAtomically(const fs::path& path, const std::function<void(const fs::path&)>& write) {
   CheckOutputPath(path);
-  std::random_device rd;
-  // Keep the extension: writers such as OpenCV pick the format from it.
-  const fs::path temp = path.parent_path() / ("." + path.stem().string() + ".partial-" +
-                                              std::to_string(rd()) + path.extension().string());
+  RemoveStaleTemporaries(path);
+  const fs::path temp = TemporarySibling(path, "partial", path.extension().string());
   try {
     write(temp);
     fs::rename(temp, path);

@@ -13,7 +13,8 @@ void CheckOutputPath(const std::filesystem::path& path);
 
 // Writes `path` through a temporary name in the same folder and renames it when complete, so an
 // interrupted or failed write never leaves a file that looks whole (and an existing file stays as
-// it was until the rename). `write` gets the temporary path.
+// it was until the rename). `write` gets the temporary path. Temporaries that killed runs left
+// beside `path` are removed first (io/files/temporary_files.h).
 void WriteAtomically(const std::filesystem::path& path,
                      const std::function<void(const std::filesystem::path&)>& write);
 

@@ -3,6 +3,10 @@ tessera_add_test(tessera_jobs_test
           votes_job_test.cc labels_job_test.cc evaluate_splits_test.cc annotation_test.cc
           job_options_test.cc
   LIBS tessera_jobs SQLite::SQLite3 nlohmann_json::nlohmann_json)
+tessera_add_test(tessera_many_writers_test
+  SOURCES many_writers_test.cc
+  LIBS tessera_jobs SQLite::SQLite3
+  LABELS app)
 tessera_add_test(tessera_cli_test
   SOURCES cli_test.cc cli_votes_test.cc cli_labels_test.cc cli_tessellations_test.cc
           cli_features_test.cc cli_runner.cc

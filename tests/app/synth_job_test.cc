@@ -201,7 +201,8 @@ TEST(SynthJobTest, ExistingOrUnreachableOutputIsRefused) {
   // A file where the output's folder should be: not writable as a folder.
   EXPECT_THROW(Generate(tiny, dir / "out" / "keep.txt" / "out"), InputError);
   EXPECT_FALSE(fs::exists(dir / "missing"));
-  // A `.partial` folder beside the output is somebody's: refused, not removed.
+  // A `.partial` folder beside the output is somebody's: refused, not removed, unless asked
+  // (tests/io/files/temporary_files_test.cc).
   fs::create_directory(dir / "new.partial");
   testing::WriteFileBytes(dir / "new.partial" / "work.txt", "in progress");
   EXPECT_THROW(Generate(tiny, dir / "new"), InputError);

@@ -307,8 +307,17 @@ TEST(FeatureCache, AStopLeavesNoFile) {
     EXPECT_THROW(FeatureCache::OpenOrBuild(f.dataset_path, reader, SmallSet(), {},
                                            {f.cache_dir, 2, {}}, progress, stop.get_token()),
                  Cancelled);
-    EXPECT_EQ(FilesIn(f.cache_dir), 0u);
+    EXPECT_FALSE(std::filesystem::exists(f.cache_dir));  // nor the folder it created for it
   }
+  // A folder that was there before stays, empty.
+  std::filesystem::create_directories(f.cache_dir);
+  std::stop_source stop;
+  StoppingProgress progress(stop, 1);
+  const DatasetReader reader = DatasetReader::Open(f.dataset_path);
+  EXPECT_THROW(FeatureCache::OpenOrBuild(f.dataset_path, reader, SmallSet(), {},
+                                         {f.cache_dir, 2, {}}, progress, stop.get_token()),
+               Cancelled);
+  EXPECT_EQ(FilesIn(f.cache_dir), 0u);
 }
 
 TEST(FeatureCache, GatherFromSeveralThreads) {
