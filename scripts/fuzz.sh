@@ -14,7 +14,8 @@ cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-  targets=(pcd vote_csv synth_config model_file srl_files image_header grabber_xml recordings)
+  targets=(pcd vote_csv synth_config model_file srl_files image_header grabber_xml recordings cad60
+    pcl_svm)
 fi
 shared=../shared/realdata
 work=build/fuzz/work
@@ -29,6 +30,7 @@ for t in "${targets[@]}"; do
     model_file) [ -d "$shared" ] && cp -n "$shared"/srl/models/*.yaml "$corpus"/ ;;
     srl_files) [ -d "$shared" ] && cp -n "$shared"/srl/groundtruth.txt "$shared"/srl/example_*.txt "$corpus"/ ;;
     image_header) [ -d "$shared" ] && cp -n "$shared"/pcl-grabber/*.tiff "$corpus"/ ;;
+    pcl_svm) [ -d "$shared" ] && cp -n "$shared"/pcl-people/*.yaml "$corpus"/ ;;
   esac
   regressions=()
   [ -d tests/fuzz/regressions/"$t" ] && regressions=(tests/fuzz/regressions/"$t"/*)

@@ -24,6 +24,7 @@ CloudPanel::CloudPanel(QWidget* parent)
       person_(new QComboBox(this)),
       point_size_(new QSpinBox(this)),
       grid_(new QCheckBox("Floor grid", this)) {
+  reason_->setTextFormat(Qt::PlainText);
   colouring_->addItem("Colour: RGB", static_cast<int>(CloudColouring::kRgb));
   colouring_->addItem("Colour: height", static_cast<int>(CloudColouring::kHeight));
   colouring_->addItem("Colour: person", static_cast<int>(CloudColouring::kPerson));

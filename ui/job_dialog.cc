@@ -96,6 +96,7 @@ JobDialog::JobDialog(JobRun job, QWidget* parent)
       run_(new QPushButton("Run", this)),
       cancel_(new QPushButton("Cancel", this)) {
   setWindowTitle(QString::fromStdString(job_.title));
+  stage_->setTextFormat(Qt::PlainText);  // a job's stage may name a file
   auto* form = new QFormLayout;
   for (const JobOption& o : job_.options.all()) {
     QWidget* field = MakeField(o, this);

@@ -40,6 +40,7 @@ RecordingBrowser::RecordingBrowser(const ProjectSession& session, QWidget* paren
       scores_(new QListWidget(this)),
       timeline_(new QSlider(Qt::Horizontal, this)),
       where_(new QLabel(this)) {
+  where_->setTextFormat(Qt::PlainText);  // the error line may name a user's file
   sources_->addItem("All detections");
   sources_->addItem("Ground truth only", static_cast<int>(DetectionSource::kGroundTruth));
   sources_->addItem("Detector only", static_cast<int>(DetectionSource::kDetector));

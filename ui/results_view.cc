@@ -74,7 +74,10 @@ ResultsView::ResultsView(const ProjectSession& session, QWidget* parent)
       failure_caption_(new QLabel(this)),
       failure_cloud_(new CloudPanel(this)) {
   summary_->setWordWrap(true);
-  summary_->setTextFormat(Qt::PlainText);
+  // Names from the project and its files are shown as text, never as markup
+  // (docs/RELIABILITY.md, Hostile names).
+  for (QLabel* label : {summary_, usage_caption_, failure_caption_})
+    label->setTextFormat(Qt::PlainText);
   auto* tables = new QWidget(this);
   auto* tables_layout = new QVBoxLayout(tables);
   tables_layout->addWidget(

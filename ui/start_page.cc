@@ -7,6 +7,7 @@ namespace tessera::ui {
 
 StartPage::StartPage(QWidget* parent)
     : QWidget(parent), recent_(new QListWidget(this)), error_(new QLabel(this)) {
+  error_->setTextFormat(Qt::PlainText);  // the error line names the user's file
   auto* title = new QLabel("<h2>Tessera Studio</h2>", this);
   auto* create = new QPushButton("&New project…", this);
   auto* open = new QPushButton("&Open project…", this);

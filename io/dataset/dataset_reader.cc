@@ -175,6 +175,8 @@ void DatasetReader::Impl::Load() {
     if (dims.size() != 2 || dims[1] != 3 || dims[0] != offsets.back()) {
       Malformed("clouds do not match the offsets");
     }
+    // A sample's read allocates what the offsets say: the data must be there.
+    hdf5::CheckClaimedSize(dataset, dataset == xyz.get() ? sizeof(float) : 1, path, "clouds");
   }
   const hdf5::Group crops = hdf5::OpenGroup(root, "crops", path);
   crop_rgb = hdf5::OpenDataset(crops.get(), "rgb", path, crop_dapl.get());

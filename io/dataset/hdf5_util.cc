@@ -326,6 +326,20 @@ std::vector<hsize_t> Dimensions(hid_t dataset, const std::filesystem::path& path
   return dims;
 }
 
+void CheckClaimedSize(hid_t dataset, size_t element_bytes, const std::filesystem::path& path,
+                      const std::string& name) {
+  long double claimed = static_cast<long double>(element_bytes);
+  for (const hsize_t d : Dimensions(dataset, path)) claimed *= static_cast<long double>(d);
+  constexpr long double kDeflateMaxRatio = 1032.0L;
+  constexpr long double kSlack = 1024.0L * 1024.0L;
+  const auto stored = static_cast<long double>(H5Dget_storage_size(dataset));
+  if (claimed > kDeflateMaxRatio * stored + kSlack) {
+    throw InputError(path, "malformed dataset file: " + name + " claims " +
+                               std::to_string(static_cast<double>(claimed)) + " bytes but stores " +
+                               std::to_string(static_cast<double>(stored)));
+  }
+}
+
 template <typename T>
 std::vector<T> ReadAll(hid_t dataset, hid_t mem_type, size_t expected_rank,
                        std::vector<hsize_t>* dims, const std::filesystem::path& path,
@@ -336,6 +350,7 @@ std::vector<T> ReadAll(hid_t dataset, hid_t mem_type, size_t expected_rank,
                                std::to_string(found.size()) + " dimensions, expected " +
                                std::to_string(expected_rank));
   }
+  CheckClaimedSize(dataset, sizeof(T), path, name);
   hsize_t elements = 1;
   for (const hsize_t d : found) elements *= d;
   std::vector<T> values(static_cast<size_t>(elements));
@@ -372,6 +387,7 @@ std::vector<std::string> ReadStrings(hid_t dataset, const std::filesystem::path&
   }
   const size_t length = H5Tget_size(type.get());
   const std::vector<hsize_t> found = Dimensions(dataset, path);
+  CheckClaimedSize(dataset, length, path, name);
   hsize_t count = 1;
   for (const hsize_t d : found) count *= d;
   const Datatype mem = FixedString(length, path);

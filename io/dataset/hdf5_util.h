@@ -126,8 +126,16 @@ void WriteStringDataset(hid_t parent, const std::string& name,
 // The current dimensions of a dataset.
 std::vector<hsize_t> Dimensions(hid_t dataset, const std::filesystem::path& path);
 
+// Refuses (InputError) a dataset whose declared size, `element_bytes` per element, is more than
+// its stored bytes could hold: beyond deflate's largest ratio (1032:1) plus 1 MiB. HDF5 lets a
+// file declare any dimensions without storing them, and reading such a claim would allocate for
+// data that is not there (docs/RELIABILITY.md, Hostile content).
+void CheckClaimedSize(hid_t dataset, size_t element_bytes, const std::filesystem::path& path,
+                      const std::string& name);
+
 // Reads a whole dataset of `expected_rank` dimensions as `mem_type` elements of T (`dims`
-// returns the dimensions). Throws InputError when the rank differs.
+// returns the dimensions). Throws InputError when the rank differs or the size is a false claim
+// (CheckClaimedSize).
 template <typename T>
 std::vector<T> ReadAll(hid_t dataset, hid_t mem_type, size_t expected_rank,
                        std::vector<hsize_t>* dims, const std::filesystem::path& path,

@@ -2,7 +2,7 @@
 # clang-16) they are libFuzzer executables that scripts/fuzz.sh runs; in the ordinary build each
 # is a replay test over its seed corpus and the inputs of past findings.
 set(TESSERA_FUZZ_TARGETS pcd vote_csv synth_config model_file srl_files image_header grabber_xml
-    recordings)
+    recordings cad60 pcl_svm)
 if(TESSERA_FUZZ)
   add_custom_target(tessera_fuzzers)
 endif()

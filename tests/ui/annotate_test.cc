@@ -5,6 +5,7 @@
 #include <QAbstractItemModelTester>
 #include <QProcess>
 #include <QStandardPaths>
+#include <QLabel>
 #include <QTemporaryDir>
 #include <QtTest>
 #include <fstream>
@@ -72,6 +73,27 @@ class AnnotateTest : public QObject {
              QVariant("hidden"));
     QCOMPARE(view->gallery()->count() > 0, true);  // crops of the person's frames
     QCOMPARE(view->votesModel().rowCount(), static_cast<int>(attributes_.size()));
+  }
+
+  // A person code is whatever a lab typed or a file held: shown as text, never as markup.
+  void aHostilePersonCodeIsShownAsText() {
+    const std::string hostile = "<b>bold</b><img_src=x>&amp;";
+    {
+      auto db = tessera::ProjectDatabase::Open(project_, tessera::ProjectDatabase::Access::kWrite);
+      db.RenamePerson(persons_.front(), hostile);
+    }
+    tessera::ui::MainWindow window("alice");
+    QVERIFY(window.OpenProject(QString::fromStdString(project_.string())));
+    window.show();
+    QVERIFY(QTest::qWaitForWindowActive(&window));
+    QCOMPARE(window.annotateView()->currentPerson().toStdString(), hostile);
+    int shown = 0;
+    for (const QLabel* label : window.findChildren<QLabel*>()) {
+      if (!label->text().contains("<b>bold</b>")) continue;
+      ++shown;
+      QCOMPARE(label->textFormat(), Qt::PlainText);
+    }
+    QVERIFY(shown >= 1);
   }
 
   void theModelsPassQtsModelTester() {

@@ -455,6 +455,42 @@ TEST(DatasetFileTest, ReaderRefusesANewerSchema) {
             "written by a newer Tessera (dataset schema " + std::to_string(newer) + ")");
 }
 
+// HDF5 lets a file declare any size without storing it; a reader that trusted it would allocate
+// terabytes for a file of kilobytes (docs/RELIABILITY.md, Hostile content).
+TEST(DatasetFileTest, ReaderRefusesSizesTheFileDoesNotHold) {
+  testing::TempDir dir;
+  for (const std::string name : {"samples/person", "clouds/xyz"}) {
+    const fs::path path = dir / "claims.h5";
+    WriteFile(path, 3, SmallChunks(1));
+    const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(file, 0);
+    ASSERT_GE(H5Ldelete(file, name.c_str(), H5P_DEFAULT), 0);
+    const bool cloud = name == "clouds/xyz";
+    const hsize_t dims[2] = {hsize_t{1} << 36, 3};
+    const hsize_t chunk[2] = {1024, 3};
+    const hid_t space = H5Screate_simple(cloud ? 2 : 1, dims, nullptr);
+    const hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(plist, cloud ? 2 : 1, chunk);
+    const hid_t code = H5Tcopy(H5T_C_S1);
+    H5Tset_size(code, 16);
+    const hid_t dataset = H5Dcreate2(file, name.c_str(), cloud ? H5T_NATIVE_FLOAT : code, space,
+                                     H5P_DEFAULT, plist, H5P_DEFAULT);
+    ASSERT_GE(dataset, 0);
+    H5Dclose(dataset);
+    H5Tclose(code);
+    H5Pclose(plist);
+    H5Sclose(space);
+    H5Fclose(file);
+    ASSERT_LT(fs::file_size(path), 1u << 20);
+    // The person codes' claim (1 TiB) is refused before anything is allocated; the cloud's,
+    // whose length must equal the last offset, already by that check (CheckClaimedSize guards it
+    // too where the offsets agree).
+    const std::string error = ErrorOf([&] { DatasetReader::Open(path); }, path);
+    EXPECT_NE(error.find(cloud ? "clouds" : "claims"), std::string::npos) << error;
+    fs::remove(path);
+  }
+}
+
 // A full disk, simulated with the file size limit: writes past it fail with EFBIG. (The limit
 // also holds for the in-memory file that takes the last writes of an abandoned file, so it is
 // lifted before the writer goes away; FullDiskBecomesAnInputError checks the whole path.)
