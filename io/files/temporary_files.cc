@@ -23,10 +23,20 @@ std::string HostName() {
   return name;
 }
 
+// A killed process stays a zombie until its parent reaps it, and kill(pid, 0) still finds it.
+bool IsZombie(long pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  std::getline(stat, line);
+  const size_t name_end = line.rfind(')');
+  return name_end != std::string::npos && name_end + 2 < line.size() && line[name_end + 2] == 'Z';
+}
+
 bool ProcessIsRunning(long pid) {
   if (pid <= 0) return false;
   // EPERM: it exists but belongs to someone else, which is still a live writer.
-  return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
+  const bool exists = ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
+  return exists && !IsZombie(pid);
 }
 
 // The pid in "<pid>-<random>..." after our host's prefix, or -1 when the name is not ours.

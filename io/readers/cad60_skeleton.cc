@@ -66,6 +66,13 @@ Eigen::Vector2d Project(const Eigen::Vector3d& p, const Intrinsics& k) {
   return {k.fx * p.x() / p.z() + k.cx, k.fy * p.y() / p.z() + k.cy};
 }
 
+// Clamped before the conversion: a joint far outside the image (or behind the sensor) gives a
+// pixel beyond int's range, whose conversion is undefined.
+int ClampedPixel(double pixel, int last) {
+  if (!(pixel > 0.0)) return 0;  // NaN too
+  return pixel >= static_cast<double>(last) ? last : static_cast<int>(pixel);
+}
+
 std::optional<PixelBox> BoxOf(const Skeleton& skeleton, const Intrinsics& k) {
   double u0 = INFINITY, v0 = INFINITY, u1 = -INFINITY, v1 = -INFINITY, z_sum = 0.0;
   int count = 0;
@@ -83,10 +90,10 @@ std::optional<PixelBox> BoxOf(const Skeleton& skeleton, const Intrinsics& k) {
   const double margin_u = k.fx * kBoxMargin * count / z_sum;
   const double margin_v = k.fy * kBoxMargin * count / z_sum;
   PixelBox box;
-  box.x0 = std::clamp(static_cast<int>(std::floor(u0 - margin_u)), 0, k.width);
-  box.y0 = std::clamp(static_cast<int>(std::floor(v0 - margin_v)), 0, k.height);
-  box.x1 = std::clamp(static_cast<int>(std::floor(u1 + margin_u)) + 1, 0, k.width);
-  box.y1 = std::clamp(static_cast<int>(std::floor(v1 + margin_v)) + 1, 0, k.height);
+  box.x0 = ClampedPixel(std::floor(u0 - margin_u), k.width);
+  box.y0 = ClampedPixel(std::floor(v0 - margin_v), k.height);
+  box.x1 = ClampedPixel(std::floor(u1 + margin_u) + 1.0, k.width);
+  box.y1 = ClampedPixel(std::floor(v1 + margin_v) + 1.0, k.height);
   if (box.IsEmpty()) return std::nullopt;
   return box;
 }

@@ -3,9 +3,9 @@
 // mode, a write by another connection noticed by the poll, and the Studio and a `tessera vote`
 // loop writing at once.
 #include <QAbstractItemModelTester>
+#include <QLabel>
 #include <QProcess>
 #include <QStandardPaths>
-#include <QLabel>
 #include <QTemporaryDir>
 #include <QtTest>
 #include <fstream>

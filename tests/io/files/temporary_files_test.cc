@@ -27,6 +27,21 @@ pid_t EndedPid() {
   return child;
 }
 
+// A killed writer whose parent has not reaped it yet: a zombie, which is no writer.
+TEST(TemporaryFiles, AZombieWriterHasEnded) {
+  testing::TempDir dir;
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  // Wait until it has exited, without reaping it.
+  siginfo_t info{};
+  ASSERT_EQ(waitid(P_PID, static_cast<id_t>(child), &info, WEXITED | WNOWAIT), 0);
+  const fs::path left =
+      dir / (".m.json.partial-" + Host() + "-" + std::to_string(child) + "-1.json");
+  testing::WriteFileBytes(left, "half");
+  EXPECT_EQ(RemoveStaleTemporaries(dir / "m.json").size(), 1u);
+  waitpid(child, nullptr, 0);
+}
+
 TEST(TemporaryFiles, NamesSayWhatTheyAreAndWhoWritesThem) {
   const fs::path temp = TemporarySibling("dir/model.json", "partial", ".json");
   const std::string name = temp.filename().string();
