@@ -212,6 +212,27 @@ TEST_F(ExportJob, TheSrlLayoutReadsBackAsSrl) {
   EXPECT_FALSE(fs::exists(dir_ / "srl.partial"));
 }
 
+// A killed SRL export leaves srl.partial: refused unasked, removed with --discard-partial.
+TEST_F(ExportJob, AnInterruptedSrlExportIsRemovedOnlyWhenAsked) {
+  ExportOptions options = Options("srl");
+  options.layout = ExportLayout::kSrl;
+  options.sequence_kinds = {"srl_1"};
+  fs::create_directories(dir_ / "srl.partial" / "kinect2");
+  testing::WriteFileBytes(dir_ / "srl.partial" / "kinect2" / "half.pcd", "half");
+  try {
+    Export(options);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--discard-partial"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::exists(dir_ / "srl.partial" / "kinect2" / "half.pcd"));
+  options.discard_partial = true;
+  const ExportResult result = Export(options);
+  EXPECT_GT(result.samples, 0);
+  EXPECT_FALSE(fs::exists(dir_ / "srl.partial"));
+  EXPECT_FALSE(fs::exists(dir_ / "srl" / ".writer"));
+}
+
 TEST_F(ExportJob, BadOptionsAreRefusedBeforeAnythingIsWritten) {
   ExportOptions options = Options("x.h5");
   options.attributes = {"no_such_attribute"};
