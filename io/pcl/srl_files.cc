@@ -98,6 +98,8 @@ GroundtruthRow ParseGroundtruthRow(const fs::path& path, int line, const Tokens&
 }  // namespace
 
 std::optional<CloudName> ParseCloudName(const std::string& file_name) {
+  // No file name is longer (NAME_MAX), and std::regex recurses per character matched.
+  if (file_name.size() > 255) return std::nullopt;
   static const std::regex kPattern(R"(person_(\d+)_(\d+)_(\d+)_cloud\.pcd)");
   std::smatch match;
   if (!std::regex_match(file_name, match, kPattern)) return std::nullopt;

@@ -16,13 +16,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// `<path> <label>`; the path may hold spaces, the label is the last token.
+// `<path> <label>`; the path may hold spaces, the label is the last token. Parsed by hand:
+// libstdc++'s std::regex recurses once per character matched, so a long line overflowed the
+// stack (docs/RELIABILITY.md, Fuzzing).
 bool SplitLine(const std::string& line, std::string& file, std::string& label) {
-  static const std::regex kLine(R"(\s*(.*\S)\s+(\S+)\s*)");
-  std::smatch match;
-  if (!std::regex_match(line, match, kLine)) return false;
-  file = fs::path(match[1].str()).filename().string();
-  label = match[2];
+  constexpr const char* kBlank = " \t\r\n\f\v";
+  const size_t first = line.find_first_not_of(kBlank);
+  if (first == std::string::npos) return false;
+  const size_t last = line.find_last_not_of(kBlank);
+  const size_t gap = line.find_last_of(kBlank, last);
+  if (gap == std::string::npos || gap < first) return false;
+  const size_t file_end = line.find_last_not_of(kBlank, gap);
+  file = fs::path(line.substr(first, file_end - first + 1)).filename().string();
+  label = line.substr(gap + 1, last - gap);
   return true;
 }
 
@@ -35,9 +41,12 @@ void ParseHeaderLine(const std::string& text, SplitList& list) {
   static const std::regex kSeed(R"(Random seed:\s*(-?\d+))");
   const size_t start = text.find_first_not_of(" \t");
   list.header.push_back(start == std::string::npos ? std::string() : text.substr(start));
+  // The fields sit at the start of a header line; a bounded prefix keeps std::regex's
+  // recursion short on a long line.
+  const std::string head = text.substr(0, 512);
   std::smatch match;
-  if (std::regex_search(text, match, kCategory)) list.category = match[1];
-  if (std::regex_search(text, match, kSeed)) {
+  if (std::regex_search(head, match, kCategory)) list.category = match[1];
+  if (std::regex_search(head, match, kSeed)) {
     try {
       list.seed = std::stol(match[1]);
     } catch (const std::out_of_range&) {
