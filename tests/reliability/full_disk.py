@@ -221,6 +221,8 @@ def main():
     parser.add_argument("--tessera", required=True)
     parser.add_argument("--source", required=True)
     parser.add_argument("--work", required=True)
+    parser.add_argument("--skip", action="append", default=[],
+                        help="leave out a case by its name (a known, documented failure)")
     args = parser.parse_args()
     if os.geteuid() != 0:
         print("skipped: mounting a tmpfs needs root")
@@ -229,6 +231,9 @@ def main():
     failed = 0
     print("| job | writes | free space | outcome |\n|---|---|---|---|")
     for name in cases.cases:
+        if name in args.skip:
+            print("| %s | | | skipped (--skip) |" % name)
+            continue
         need = cases.needed(name)
         for fraction in FRACTIONS:
             outcome, problems = cases.check(name, fraction, need)
