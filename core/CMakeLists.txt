@@ -3,6 +3,7 @@ add_library(tessera_core
   types/ground_truth.cc
   util/json_checks.cc
   util/progress.cc
+  util/worker_pool.cc
 )
 add_subdirectory(geometry)
 add_subdirectory(render)

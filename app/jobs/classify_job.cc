@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <stdexcept>
-#include <thread>
 
 #include "core/util/error.h"
+#include "core/util/worker_pool.h"
 #include "io/dataset/dataset_file.h"
 #include "io/files/model_file.h"
 #include "io/pcd/pcd_file.h"
@@ -143,26 +143,14 @@ ClassifyResult RunClassify(const ClassifyOptions& options, ProgressSink& progres
   }
   progress.Report("classifying", 0, static_cast<int64_t>(clouds.size()));
   const auto start = std::chrono::steady_clock::now();
-  if (threads <= 1) {
-    ClassifyRange(per_thread[0], clouds, 0, clouds.size(), options.repeat, stop);
-  } else {
-    std::vector<std::exception_ptr> errors(threads);
-    std::vector<std::thread> workers;
-    for (size_t t = 0; t < threads; ++t) {
-      workers.emplace_back([&, t] {
-        try {
-          ClassifyRange(per_thread[t], clouds, clouds.size() * t / threads,
-                        clouds.size() * (t + 1) / threads, options.repeat, stop);
-        } catch (...) {
-          errors[t] = std::current_exception();
-        }
-      });
-    }
-    for (auto& w : workers) w.join();
-    for (auto& e : errors) {
-      if (e) std::rethrow_exception(e);
-    }
-  }
+  // One contiguous share of the clouds per thread, each classified `repeat` times in turn, as a
+  // real-time caller would meet them.
+  ParallelFor(per_thread.size(), {static_cast<int>(per_thread.size()), stop},
+              [&](size_t t, int, std::stop_token share_stop) {
+                const size_t shares = per_thread.size();
+                ClassifyRange(per_thread[t], clouds, clouds.size() * t / shares,
+                              clouds.size() * (t + 1) / shares, options.repeat, share_stop);
+              });
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   progress.Report("classifying", static_cast<int64_t>(clouds.size()),
                   static_cast<int64_t>(clouds.size()));

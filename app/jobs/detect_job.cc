@@ -7,11 +7,11 @@
 #include <nlohmann/json.hpp>
 
 #include "app/jobs/detector_data.h"
-#include "app/jobs/ordered_work.h"
 #include "core/detection/run_length.h"
 #include "core/geometry/backprojection.h"
 #include "core/geometry/floor_fit.h"
 #include "core/util/error.h"
+#include "core/util/worker_pool.h"
 #include "io/db/project_database.h"
 #include "io/files/detector_model_file.h"
 #include "io/pcd/pcd_file.h"

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <map>
 
-#include "app/jobs/ordered_work.h"
 #include "core/util/error.h"
+#include "core/util/worker_pool.h"
 
 namespace tessera {
 namespace {

@@ -7,10 +7,10 @@
 
 #include "app/jobs/detect_job.h"
 #include "app/jobs/detector_data.h"
-#include "app/jobs/ordered_work.h"
 #include "core/detection/detector_model.h"
 #include "core/evaluation/recording_split.h"
 #include "core/util/error.h"
+#include "core/util/worker_pool.h"
 
 namespace tessera {
 namespace {

@@ -8,9 +8,9 @@
 
 #include "app/jobs/export_samples.h"
 #include "app/jobs/labels_job.h"
-#include "app/jobs/ordered_work.h"
 #include "core/labels/label_table.h"
 #include "core/util/error.h"
+#include "core/util/worker_pool.h"
 #include "io/dataset/dataset_file.h"
 #include "io/files/output_file.h"
 #include "tessera/git_commit.h"

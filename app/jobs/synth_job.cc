@@ -2,17 +2,14 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
-#include <exception>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <thread>
 
 #include "core/geometry/person_sample.h"
 #include "core/synth/population.h"
 #include "core/synth/synth_recording.h"
 #include "core/util/error.h"
+#include "core/util/worker_pool.h"
 #include "io/files/output_file.h"
 #include "io/files/temporary_files.h"
 #include "io/synth/synth_config_json.h"
@@ -134,35 +131,11 @@ std::vector<SynthRecordingSummary> RenderAll(const std::vector<synth::RecordingP
   int64_t total = 0;
   for (const auto& plan : plans) total += plan.timing.frames;
   std::vector<SynthRecordingSummary> summaries(plans.size());
-  std::atomic<size_t> next{0};
-  std::atomic<int> running{threads};
-  std::stop_source workers_stop;
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  {
-    std::vector<std::jthread> workers;
-    for (int t = 0; t < threads; ++t) {
-      workers.emplace_back([&] {
-        try {
-          for (size_t i = next++; i < plans.size(); i = next++) {
-            summaries[i] = RenderRecording(plans[i], context, workers_stop.get_token());
-          }
-        } catch (...) {
-          std::lock_guard lock(failure_mutex);
-          if (!failure) failure = std::current_exception();
-          workers_stop.request_stop();
-        }
-        --running;
-      });
-    }
-    while (running > 0) {
-      if (stop.stop_requested()) workers_stop.request_stop();
-      progress.Report("rendering", context.frames_done, total);
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-  }
-  if (failure) std::rethrow_exception(failure);
-  ThrowIfStopped(stop);
+  ParallelFor(plans.size(),
+              {threads, stop, [&] { progress.Report("rendering", context.frames_done, total); }},
+              [&](size_t i, int, std::stop_token recording_stop) {
+                summaries[i] = RenderRecording(plans[i], context, recording_stop);
+              });
   progress.Report("rendering", total, total);
   return summaries;
 }
@@ -199,12 +172,6 @@ int64_t CountSubjects(const std::vector<synth::PersonSpec>& population) {
   std::set<std::string> subjects;
   for (const auto& p : population) subjects.insert(p.subject);
   return static_cast<int64_t>(subjects.size());
-}
-
-int ThreadsFor(const SynthOptions& options, size_t recordings) {
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  const size_t wanted = options.threads > 0 ? static_cast<size_t>(options.threads) : cores;
-  return static_cast<int>(std::clamp<size_t>(recordings, 1, wanted));
 }
 
 }  // namespace
@@ -248,8 +215,7 @@ SynthResult RunSynth(const SynthOptions& options, ProgressSink& progress, std::s
       srl->WriteGroundtruth(population, MajorityLabels(population, votes));
     }
     RenderContext context{config, population, srl, partial / "recordings"};
-    result.recordings =
-        RenderAll(plans, context, ThreadsFor(options, plans.size()), progress, stop);
+    result.recordings = RenderAll(plans, context, options.threads, progress, stop);
     result.frames = context.frames_done;
     result.srl_clouds = context.srl_clouds;
     WriteManifest(partial / "synth.json", options, config, result);

@@ -4,7 +4,6 @@ target_sources(tessera_core PRIVATE
   float_sort.cc
   opencv_boost.cc
   own_boost.cc
-  parallel.cc
   quantize.cc
   stump_search.cc
 )

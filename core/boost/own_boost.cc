@@ -6,12 +6,13 @@
 #include <array>
 #include <cfloat>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "core/boost/boost.h"
-#include "core/boost/parallel.h"
 #include "core/boost/quantize.h"
 #include "core/boost/stump_search.h"
+#include "core/util/worker_pool.h"
 
 namespace tessera {
 namespace {
@@ -188,7 +189,7 @@ BoostModel ToModel(const TrainingSet& data, BoostKind kind, int bins,
 BoostModel TrainBoost(const TrainingSet& data, const BoostOptions& options) {
   data.Check();
   options.Check();
-  const int threads = boost_internal::ResolveThreads(options.threads);
+  const int threads = WorkerThreads(options.threads, std::numeric_limits<size_t>::max());
   size_t positives = 0;
   const std::vector<uint32_t> order = ClassOrder(data, positives);
   const QuantisedMatrix q = boost_internal::Quantise(data, order, options.bins, threads);

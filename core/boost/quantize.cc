@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "core/boost/parallel.h"
+#include "core/util/worker_pool.h"
 
 namespace tessera::boost_internal {
 namespace {
@@ -141,9 +141,9 @@ QuantisedMatrix Quantise(const TrainingSet& data, std::span<const uint32_t> orde
   out.bin_count.resize(out.columns);
   out.has_missing.resize(out.columns);
   const size_t blocks = (out.columns + kBlockColumns - 1) / kBlockColumns;
-  const int workers = static_cast<int>(std::min<size_t>(static_cast<size_t>(threads), blocks));
-  std::vector<BlockScratch> scratch(static_cast<size_t>(std::max(workers, 1)));
-  ParallelFor(blocks, workers, [&](size_t block, int worker) {
+  const int workers = WorkerThreads(threads, blocks);
+  std::vector<BlockScratch> scratch(static_cast<size_t>(workers));
+  ParallelFor(blocks, {workers}, [&](size_t block, int worker, std::stop_token) {
     QuantiseBlock(data, order, bins, block * kBlockColumns, scratch[static_cast<size_t>(worker)],
                   out);
   });

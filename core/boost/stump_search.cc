@@ -5,8 +5,8 @@
 #include <cmath>
 #include <utility>
 
-#include "core/boost/parallel.h"
 #include "core/util/target_clones.h"
+#include "core/util/worker_pool.h"
 
 namespace tessera::boost_internal {
 namespace {
@@ -202,9 +202,9 @@ SplitChoice BestSplit(const QuantisedMatrix& matrix, const ActiveRows& active, B
                       int threads) {
   const size_t chunks = (matrix.columns + kChunkColumns - 1) / kChunkColumns;
   std::vector<SplitChoice> per_chunk(chunks);
-  const int workers = static_cast<int>(std::min<size_t>(static_cast<size_t>(threads), chunks));
-  std::vector<GroupScans> scratch(static_cast<size_t>(std::max(workers, 1)));
-  ParallelFor(chunks, workers, [&](size_t chunk, int worker) {
+  const int workers = WorkerThreads(threads, chunks);
+  std::vector<GroupScans> scratch(static_cast<size_t>(workers));
+  ParallelFor(chunks, {workers}, [&](size_t chunk, int worker, std::stop_token) {
     per_chunk[chunk] =
         BestInChunk(matrix, active, kind, chunk, scratch[static_cast<size_t>(worker)]);
   });

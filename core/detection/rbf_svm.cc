@@ -7,9 +7,9 @@
 #include <opencv2/ml.hpp>
 #include <stdexcept>
 
-#include "core/boost/parallel.h"
 #include "core/util/progress.h"
 #include "core/util/random.h"
+#include "core/util/worker_pool.h"
 
 namespace tessera::detection {
 namespace {
@@ -203,8 +203,7 @@ SvmTrainingResult TrainRbfSvm(const std::vector<float>& x, int dimension, const 
   SvmTrainingResult result;
   for (double c : options.c_values)
     for (double g : options.gamma_factors) result.grid.push_back({c, g / dimension});
-  boost_internal::ParallelFor(result.grid.size(), options.threads, [&](size_t i, int) {
-    ThrowIfStopped(stop);
+  ParallelFor(result.grid.size(), {options.threads, stop}, [&](size_t i, int, std::stop_token) {
     SvmGridPoint& p = result.grid[i];
     p = CrossValidate(x, dimension, y, cv_rows, fold, options.folds, p.c, p.gamma);
   });

@@ -9,18 +9,16 @@
 
 #include <algorithm>
 #include <bit>
-#include <condition_variable>
 #include <cstring>
-#include <deque>
 #include <limits>
 #include <map>
 #include <mutex>
 #include <set>
 #include <stdexcept>
-#include <thread>
 #include <unordered_map>
 
 #include "core/util/error.h"
+#include "core/util/worker_pool.h"
 #include "io/dataset/dataset_file.h"
 #include "io/dataset/hdf5_util.h"
 
@@ -103,155 +101,68 @@ struct ChunkJob {
   hsize_t extent = 0;     // rows of the dataset once this chunk is in
   std::vector<uint8_t> raw;
   std::vector<uint8_t> packed;
-  bool compressed = false;
 };
 
-// Shuffles and deflates chunks on `threads` workers; one writer thread stores them in submission
-// order. HDF5 is called from the writer thread only while the pipeline is busy.
+// Shuffles and deflates chunks on `threads` workers; one more thread stores them in submission
+// order. HDF5 is called from that thread only while the pipeline is busy.
 class ChunkPipeline {
  public:
   ChunkPipeline(int threads, int level, size_t max_queued, std::filesystem::path path,
                 BufferPool* pool)
-      : level_(level), max_queued_(max_queued), path_(std::move(path)), pool_(pool) {
-    for (int i = 0; i < threads; ++i) workers_.emplace_back([this] { CompressLoop(); });
-    writer_ = std::thread([this] { WriteLoop(); });
-  }
-  ~ChunkPipeline() { Stop(); }
+      : level_(level),
+        path_(std::move(path)),
+        pool_(pool),
+        scratch_(static_cast<size_t>(threads)),
+        pipeline_(
+            threads, max_queued, [this](ChunkJob& job, int worker) { Compress(job, worker); },
+            [this](ChunkJob& job) { Store(job); }) {}
   ChunkPipeline(const ChunkPipeline&) = delete;
   ChunkPipeline& operator=(const ChunkPipeline&) = delete;
 
-  // Queues a chunk; waits while the queue is full. Throws the writer's error, if any.
-  void Submit(std::unique_ptr<ChunkJob> job) {
-    std::unique_lock lock(mutex_);
-    space_cv_.wait(lock, [&] { return queued_ < max_queued_ || failed_; });
-    ThrowIfFailed();
-    ChunkJob* raw = job.get();
-    order_.push_back(std::move(job));
-    pending_.push_back(raw);
-    ++queued_;
-    work_cv_.notify_one();
-  }
-
-  // Waits until every queued chunk is written. Throws the writer's error, if any.
-  void Drain() {
-    std::unique_lock lock(mutex_);
-    space_cv_.wait(lock, [&] { return queued_ == 0; });
-    ThrowIfFailed();
-  }
-
-  void ThrowIfFailedNow() {
-    std::lock_guard lock(mutex_);
-    ThrowIfFailed();
-  }
-
-  void Stop() {
-    {
-      std::lock_guard lock(mutex_);
-      if (stopped_) return;
-      stopped_ = true;
-    }
-    work_cv_.notify_all();
-    write_cv_.notify_all();
-    for (auto& worker : workers_) worker.join();
-    writer_.join();
-    pending_.clear();
-    for (auto& job : order_) Recycle(*job);
-    order_.clear();
-  }
+  // Queues a chunk; waits while the queue is full. Throws an earlier chunk's error, if any.
+  void Submit(ChunkJob job) { pipeline_.Submit(std::move(job)); }
+  // Waits until every queued chunk is written.
+  void Drain() { pipeline_.Drain(); }
+  void ThrowIfFailedNow() { pipeline_.Check(); }
+  void Stop() { pipeline_.Stop(); }
 
  private:
-  void ThrowIfFailed() const {
-    if (failed_) throw InputError(path_, error_);
-  }
-
-  void Recycle(ChunkJob& job) {
-    pool_->Give(std::move(job.raw));
-    pool_->Give(std::move(job.packed));
-  }
+  struct Scratch {
+    std::vector<uint8_t> shuffled;
+    std::unique_ptr<libdeflate_compressor, decltype(&libdeflate_free_compressor)> compressor{
+        nullptr, &libdeflate_free_compressor};
+  };
 
   // libdeflate, not zlib: its level 1 is about three times as fast on these chunks and writes the
   // same zlib stream, which HDF5's deflate filter reads (docs/PERFORMANCE.md). zlib stays for
   // level 0 (stored blocks), which libdeflate 1.14 does not offer.
-  void CompressLoop() {
-    std::vector<uint8_t> shuffled;
-    std::unique_ptr<libdeflate_compressor, decltype(&libdeflate_free_compressor)> compressor(
-        level_ > 0 ? libdeflate_alloc_compressor(level_) : nullptr, &libdeflate_free_compressor);
-    for (;;) {
-      ChunkJob* job = nullptr;
-      {
-        std::unique_lock lock(mutex_);
-        work_cv_.wait(lock, [&] { return stopped_ || !pending_.empty(); });
-        if (stopped_) return;
-        job = pending_.front();
-        pending_.pop_front();
-      }
-      const size_t bytes = job->raw.size();
-      shuffled.resize(bytes);
-      Shuffle(job->raw.data(), bytes, job->column->element_size, shuffled.data());
-      bool ok = false;
-      size_t packed_size = 0;
-      if (compressor) {
-        job->packed = pool_->Take(libdeflate_zlib_compress_bound(compressor.get(), bytes));
-        packed_size = libdeflate_zlib_compress(compressor.get(), shuffled.data(), bytes,
-                                               job->packed.data(), job->packed.size());
-        ok = packed_size > 0;
-      } else {
-        uLongf size = compressBound(static_cast<uLong>(bytes));
-        job->packed = pool_->Take(static_cast<size_t>(size));
-        ok = compress2(job->packed.data(), &size, shuffled.data(), static_cast<uLong>(bytes),
-                       level_) == Z_OK;
+  void Compress(ChunkJob& job, int worker) {
+    Scratch& scratch = scratch_[static_cast<size_t>(worker)];
+    if (level_ > 0 && !scratch.compressor) {
+      scratch.compressor.reset(libdeflate_alloc_compressor(level_));
+    }
+    const size_t bytes = job.raw.size();
+    scratch.shuffled.resize(bytes);
+    Shuffle(job.raw.data(), bytes, job.column->element_size, scratch.shuffled.data());
+    size_t packed_size = 0;
+    if (scratch.compressor) {
+      job.packed = pool_->Take(libdeflate_zlib_compress_bound(scratch.compressor.get(), bytes));
+      packed_size = libdeflate_zlib_compress(scratch.compressor.get(), scratch.shuffled.data(),
+                                             bytes, job.packed.data(), job.packed.size());
+    } else {
+      uLongf size = compressBound(static_cast<uLong>(bytes));
+      job.packed = pool_->Take(static_cast<size_t>(size));
+      if (compress2(job.packed.data(), &size, scratch.shuffled.data(), static_cast<uLong>(bytes),
+                    level_) == Z_OK) {
         packed_size = static_cast<size_t>(size);
       }
-      {
-        std::lock_guard lock(mutex_);
-        if (!ok && !failed_) {
-          failed_ = true;
-          error_ = "cannot write: compression failed";
-        }
-        job->packed.resize(packed_size);
-        job->compressed = true;
-      }
-      write_cv_.notify_one();
     }
+    if (packed_size == 0) throw InputError(path_, "cannot write: compression failed");
+    job.packed.resize(packed_size);
   }
 
-  void WriteLoop() {
-    hdf5::SilenceErrors();
-    for (;;) {
-      std::unique_ptr<ChunkJob> job;
-      bool skip = false;
-      {
-        std::unique_lock lock(mutex_);
-        write_cv_.wait(lock,
-                       [&] { return stopped_ || (!order_.empty() && order_.front()->compressed); });
-        if (stopped_) return;
-        job = std::move(order_.front());
-        order_.pop_front();
-        skip = failed_;
-      }
-      std::string error;
-      if (!skip) {
-        try {
-          Write(*job);
-        } catch (const std::exception& e) {
-          error = e.what();
-          if (error.empty()) error = "cannot write";
-        }
-      }
-      Recycle(*job);
-      {
-        std::lock_guard lock(mutex_);
-        if (!error.empty() && !failed_) {
-          failed_ = true;
-          error_ = error;
-        }
-        --queued_;
-      }
-      space_cv_.notify_all();
-    }
-  }
-
-  void Write(const ChunkJob& job) {
+  void Store(ChunkJob& job) {
+    hdf5::SilenceErrors();  // per thread
     Column& column = *job.column;
     std::vector<hsize_t> offset(column.rank, 0);
     offset[0] = job.first_row;
@@ -264,26 +175,15 @@ class ChunkPipeline {
     hdf5::CheckStatus(H5Dwrite_chunk(column.dataset.get(), H5P_DEFAULT, 0, offset.data(),
                                      job.packed.size(), job.packed.data()),
                       path_, "cannot write");
+    pool_->Give(std::move(job.raw));
+    pool_->Give(std::move(job.packed));
   }
 
   const int level_;
-  const size_t max_queued_;
   const std::filesystem::path path_;
   BufferPool* pool_;
-
-  std::mutex mutex_;
-  std::condition_variable work_cv_;   // chunks to compress, or stop
-  std::condition_variable write_cv_;  // the oldest chunk is compressed, or stop
-  std::condition_variable space_cv_;  // a chunk was written
-  std::deque<ChunkJob*> pending_;
-  std::deque<std::unique_ptr<ChunkJob>> order_;  // submission order
-  size_t queued_ = 0;
-  bool stopped_ = false;
-  bool failed_ = false;
-  std::string error_;
-
-  std::vector<std::thread> workers_;
-  std::thread writer_;
+  std::vector<Scratch> scratch_;  // per worker
+  OrderedPipeline<ChunkJob> pipeline_;
 };
 
 }  // namespace
@@ -626,11 +526,11 @@ void DatasetWriter::Impl::Emit(Column& column) {
     // The last chunk is padded with zeros; the extent says how many rows are real.
     const size_t used = static_cast<size_t>(rows) * column.row_bytes;
     std::memset(column.buffer.data() + used, 0, column.buffer.size() - used);
-    auto job = std::make_unique<ChunkJob>();
-    job->column = &column;
-    job->first_row = first_row;
-    job->extent = first_row + rows;
-    job->raw = std::exchange(column.buffer, pool_.Take(column.ChunkBytes()));
+    ChunkJob job;
+    job.column = &column;
+    job.first_row = first_row;
+    job.extent = first_row + rows;
+    job.raw = std::exchange(column.buffer, pool_.Take(column.ChunkBytes()));
     pipeline_->Submit(std::move(job));
   } catch (...) {
     broken_ = true;

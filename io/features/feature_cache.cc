@@ -10,21 +10,22 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cerrno>
 #include <charconv>
 #include <condition_variable>
 #include <cstring>
-#include <deque>
+#include <map>
 #include <mutex>
 #include <numeric>
 #include <stdexcept>
-#include <thread>
 #include <utility>
 #include <vector>
 
 #include "core/util/error.h"
 #include "core/util/random.h"
+#include "core/util/worker_pool.h"
 #include "io/files/temporary_files.h"
 
 namespace tessera {
@@ -224,150 +225,74 @@ bool FeatureCache::Impl::TryOpen(const Expected& e) {
 
 namespace {
 
-// Computes the rows of the matrix into the temporary file: the calling thread reads the clouds in
-// blocks (HDF5 is one global lock) and reports progress, workers compute rows and write them at
-// their offsets, so the file is the same whatever the number of workers.
-class RowBuilder {
+// Hands the selected clouds to the threads computing rows, reading the dataset (one reader, not
+// thread-safe) a block of consecutive rows at a time. Clouds are asked for roughly in increasing
+// order, so each block is read once and dropped when its last cloud has been taken. A thread that
+// takes a cloud near the end of what is read reads the next block then, while the others go on
+// computing, so that reading overlaps the work as a reader thread of its own would.
+class CloudFeeder {
  public:
-  RowBuilder(const DatasetReader& dataset, const std::vector<uint32_t>& samples,
-             const TessellationSet& set, const PreprocessOptions& preprocessing, int fd,
-             uint64_t data_offset, const fs::path& path, ProgressSink& progress,
-             const std::stop_token& stop)
-      : dataset_(dataset),
-        samples_(samples),
-        set_(set),
-        preprocessing_(preprocessing),
-        fd_(fd),
-        data_offset_(data_offset),
-        path_(path),
-        progress_(progress),
-        stop_(stop) {}
+  CloudFeeder(const DatasetReader& dataset, const std::vector<uint32_t>& samples)
+      : dataset_(dataset), samples_(samples) {}
 
-  void Run(int threads);
+  // The cloud of samples[k]; each k is taken once.
+  PointCloud Take(size_t k) {
+    std::unique_lock lock(mutex_);
+    while (read_ <= k) {
+      if (reading_) {
+        read_done_.wait(lock);
+      } else {
+        ReadNextBlock(lock);
+      }
+    }
+    auto block = std::prev(blocks_.upper_bound(k));
+    PointCloud cloud = std::move(block->second.clouds[samples_[k] - block->second.first_row]);
+    if (--block->second.left == 0) blocks_.erase(block);
+    if (!reading_ && read_ < samples_.size() && read_ <= k + kCloudBlock) ReadNextBlock(lock);
+    return cloud;
+  }
 
  private:
-  struct Job {
-    size_t row = 0;
-    PointCloud cloud;
+  struct Block {
+    uint32_t first_row = 0;
+    std::vector<PointCloud> clouds;  // dataset rows first_row.., only the selected ones filled
+    size_t left = 0;                 // selected clouds not yet taken
   };
-  void Feed();
-  void Work();
-  void Compute(const Job& job, std::vector<float>& row) const;
-  void Fail(std::exception_ptr error);
-  // Waits until `ready` holds, reporting progress on the way; false when stopped or failed.
-  template <typename Ready>
-  bool WaitReporting(std::unique_lock<std::mutex>& lock, Ready ready);
+
+  // Reads the block after those read, with the lock released meanwhile.
+  void ReadNextBlock(std::unique_lock<std::mutex>& lock) {
+    reading_ = true;
+    const size_t begin = read_;
+    const uint32_t first = samples_[begin];
+    size_t end = begin;
+    while (end < samples_.size() && samples_[end] < first + kCloudBlock) ++end;
+    Block block;
+    block.first_row = first;
+    block.left = end - begin;
+    lock.unlock();
+    try {
+      block.clouds = dataset_.Clouds(first, samples_[end - 1] - first + 1);
+    } catch (...) {
+      lock.lock();
+      reading_ = false;
+      read_done_.notify_all();
+      throw;
+    }
+    lock.lock();
+    blocks_.emplace(begin, std::move(block));
+    read_ = end;
+    reading_ = false;
+    read_done_.notify_all();
+  }
 
   const DatasetReader& dataset_;
   const std::vector<uint32_t>& samples_;  // the dataset rows to compute, ascending
-  const TessellationSet& set_;
-  const PreprocessOptions& preprocessing_;
-  const int fd_;
-  const uint64_t data_offset_;
-  const fs::path& path_;
-  ProgressSink& progress_;
-  const std::stop_token& stop_;
-
   std::mutex mutex_;
-  std::condition_variable_any changed_;
-  std::deque<Job> queue_;
-  size_t capacity_ = 1;
-  size_t done_ = 0;
-  int64_t reported_ = -1;
-  bool fed_ = false;
-  std::exception_ptr error_;
+  std::condition_variable read_done_;
+  std::map<size_t, Block> blocks_;  // by the index in samples_ of their first cloud
+  size_t read_ = 0;                 // samples_[..read_) are in blocks read so far
+  bool reading_ = false;            // a thread is reading the block from read_
 };
-
-void RowBuilder::Run(int threads) {
-  capacity_ = std::max(2 * kCloudBlock, size_t{4} * static_cast<size_t>(threads));
-  std::vector<std::thread> workers;
-  try {
-    for (int i = 0; i < threads; ++i) workers.emplace_back([this] { Work(); });
-    Feed();
-  } catch (...) {
-    Fail(std::current_exception());
-  }
-  for (std::thread& w : workers) w.join();
-  if (error_) std::rethrow_exception(error_);
-  ThrowIfStopped(stop_);
-}
-
-void RowBuilder::Fail(std::exception_ptr error) {
-  const std::lock_guard lock(mutex_);
-  if (!error_) error_ = std::move(error);
-  changed_.notify_all();
-}
-
-template <typename Ready>
-bool RowBuilder::WaitReporting(std::unique_lock<std::mutex>& lock, Ready ready) {
-  const auto total = static_cast<int64_t>(samples_.size());
-  for (;;) {
-    const auto done = static_cast<int64_t>(done_);
-    if (done != reported_) {
-      reported_ = done;
-      lock.unlock();  // the sink may be slow; workers go on meanwhile
-      progress_.Report("computing features", done, total);
-      lock.lock();
-      continue;
-    }
-    if (error_ || stop_.stop_requested()) return false;
-    if (ready()) return true;
-    changed_.wait(lock, stop_,
-                  [&] { return error_ || ready() || static_cast<int64_t>(done_) != done; });
-  }
-}
-
-void RowBuilder::Feed() {
-  const size_t total = samples_.size();
-  // Blocks of consecutive dataset rows, each read at once, holding only selected rows.
-  for (size_t k = 0; k < total;) {
-    ThrowIfStopped(stop_);
-    const size_t first = samples_[k];
-    size_t end = k;
-    while (end < total && samples_[end] < first + kCloudBlock) ++end;
-    std::vector<PointCloud> clouds = dataset_.Clouds(first, samples_[end - 1] - first + 1);
-    for (; k < end; ++k) {
-      std::unique_lock lock(mutex_);
-      if (!WaitReporting(lock, [&] { return queue_.size() < capacity_; })) return;
-      queue_.push_back({k, std::move(clouds[samples_[k] - first])});
-      changed_.notify_all();
-    }
-  }
-  std::unique_lock lock(mutex_);
-  fed_ = true;
-  changed_.notify_all();
-  WaitReporting(lock, [&] { return done_ == total; });
-}
-
-void RowBuilder::Work() {
-  std::vector<float> row(FeatureColumnCount(set_));
-  for (;;) {
-    Job job;
-    {
-      std::unique_lock lock(mutex_);
-      changed_.wait(lock, stop_, [&] { return error_ || !queue_.empty() || fed_; });
-      if (error_ || stop_.stop_requested() || queue_.empty()) return;
-      job = std::move(queue_.front());
-      queue_.pop_front();
-      changed_.notify_all();
-    }
-    try {
-      Compute(job, row);
-    } catch (...) {
-      Fail(std::current_exception());
-      return;
-    }
-    const std::lock_guard lock(mutex_);
-    ++done_;
-    changed_.notify_all();
-  }
-}
-
-void RowBuilder::Compute(const Job& job, std::vector<float>& row) const {
-  ComputeFeatureRow(Preprocess(job.cloud, preprocessing_, set_.options), set_, row);
-  const uint64_t row_bytes = row.size() * sizeof(float);
-  WriteAt(fd_, row.data(), row_bytes, data_offset_ + job.row * row_bytes, path_);
-}
 
 // Reserves the whole file first, so a full disk shows before any work.
 void Reserve(int fd, uint64_t bytes, const fs::path& path) {
@@ -391,6 +316,28 @@ struct BuildInputs {
   const std::stop_token& stop;
 };
 
+// Row k of the matrix from the cloud of samples[k], on every thread; the rows land at their own
+// offsets, so the file does not depend on which thread computed which.
+void ComputeRows(const BuildInputs& in, int fd, uint64_t data_offset, const fs::path& path) {
+  const size_t total = in.samples.size();
+  const int threads = WorkerThreads(in.threads, total);
+  std::vector<std::vector<float>> rows(static_cast<size_t>(threads),
+                                       std::vector<float>(FeatureColumnCount(in.set)));
+  CloudFeeder feeder(in.dataset, in.samples);
+  std::atomic<size_t> done{0};
+  const auto report = [&] {
+    in.progress.Report("computing features", static_cast<int64_t>(done.load()),
+                       static_cast<int64_t>(total));
+  };
+  ParallelFor(total, {threads, in.stop, report}, [&](size_t k, int worker, std::stop_token) {
+    std::vector<float>& row = rows[static_cast<size_t>(worker)];
+    ComputeFeatureRow(Preprocess(feeder.Take(k), in.preprocessing, in.set.options), in.set, row);
+    const uint64_t row_bytes = row.size() * sizeof(float);
+    WriteAt(fd, row.data(), row_bytes, data_offset + k * row_bytes, path);
+    ++done;
+  });
+}
+
 void WriteCacheFile(const fs::path& temp, const Expected& e, const BuildInputs& in) {
   Fd fd(::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644));
   if (fd.get() < 0) {
@@ -400,9 +347,7 @@ void WriteCacheFile(const fs::path& temp, const Expected& e, const BuildInputs& 
   Reserve(fd.get(), e.Bytes(), e.path);
   const std::string header = EncodeHeader(e.key, e.rows, e.columns);
   WriteAt(fd.get(), header.data(), header.size(), 0, e.path);
-  RowBuilder(in.dataset, in.samples, in.set, in.preprocessing, fd.get(), DataOffset(e.key), e.path,
-             in.progress, in.stop)
-      .Run(in.threads);
+  ComputeRows(in, fd.get(), DataOffset(e.key), e.path);
   if (::fdatasync(fd.get()) != 0 || ::close(fd.Release()) != 0) {
     throw InputError(e.path, "cannot write the feature cache: " + ErrnoText(errno));
   }
@@ -457,11 +402,8 @@ FeatureCache FeatureCache::OpenOrBuild(const fs::path& dataset_path, const Datas
   e.columns = FeatureColumnCount(set);
   FeatureCache cache;
   if (!cache.impl_->TryOpen(e)) {
-    const int threads = options.threads > 0
-                            ? options.threads
-                            : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     try {
-      Build(e, {dataset, samples, set, preprocessing, threads, progress, stop});
+      Build(e, {dataset, samples, set, preprocessing, options.threads, progress, stop});
     } catch (...) {
       std::error_code ec;
       if (created_folder) fs::remove(options.cache_dir, ec);  // only if still empty

@@ -59,3 +59,7 @@ tessera_add_test(core_tracking_test
   SOURCES tracking/tracking_test.cc
   LIBS tessera_core
   LABELS core)
+tessera_add_test(core_util_test
+  SOURCES util/worker_pool_test.cc
+  LIBS tessera_core
+  LABELS core)

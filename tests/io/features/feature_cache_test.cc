@@ -270,14 +270,17 @@ TEST(FeatureCache, AFullDiskIsAnInputErrorAndLeavesNoFile) {
 }
 
 // Counts the reports and asks for a stop after `stop_after` of them.
+// Asks to stop at the first report of at least `stop_at` rows done (never when negative). Reports
+// come about every 50 ms and once at the end, so the stop comes before the job is over.
 class StoppingProgress final : public ProgressSink {
  public:
-  StoppingProgress(std::stop_source& stop, int64_t stop_after) : stop_(stop), after_(stop_after) {}
+  StoppingProgress(std::stop_source& stop, int64_t stop_at) : stop_(stop), after_(stop_at) {}
   void Report(std::string_view, int64_t done, int64_t total) override {
     EXPECT_GE(done, last_);
     last_ = done;
     total_ = total;
-    if (++reports_ == after_) stop_.request_stop();
+    ++reports_;
+    if (after_ >= 0 && done >= after_) stop_.request_stop();
   }
   int64_t last_ = -1, total_ = 0, reports_ = 0;
 
@@ -286,7 +289,7 @@ class StoppingProgress final : public ProgressSink {
   int64_t after_;
 };
 
-TEST(FeatureCache, ProgressIsReportedPerSample) {
+TEST(FeatureCache, ProgressIsReportedUntilEverySampleIsDone) {
   const Fixture f(20);
   std::stop_source stop;
   StoppingProgress progress(stop, -1);
@@ -300,7 +303,7 @@ TEST(FeatureCache, ProgressIsReportedPerSample) {
 
 TEST(FeatureCache, AStopLeavesNoFile) {
   const Fixture f(60);
-  for (const int64_t after : {1, 3}) {
+  for (const int64_t after : {0, 3}) {
     std::stop_source stop;
     StoppingProgress progress(stop, after);
     const DatasetReader reader = DatasetReader::Open(f.dataset_path);
@@ -312,7 +315,7 @@ TEST(FeatureCache, AStopLeavesNoFile) {
   // A folder that was there before stays, empty.
   std::filesystem::create_directories(f.cache_dir);
   std::stop_source stop;
-  StoppingProgress progress(stop, 1);
+  StoppingProgress progress(stop, 0);
   const DatasetReader reader = DatasetReader::Open(f.dataset_path);
   EXPECT_THROW(FeatureCache::OpenOrBuild(f.dataset_path, reader, SmallSet(), {},
                                          {f.cache_dir, 2, {}}, progress, stop.get_token()),
