@@ -10,6 +10,9 @@
 #include <cstring>
 #include <mutex>
 #include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
 
 #include "core/util/error.h"
 #include "io/files/output_file.h"
@@ -125,20 +128,24 @@ pcl::PCLPointCloud2 ToBlob(const PointCloud& cloud) {
   return blob;
 }
 
-int WriteBlob(const std::string& file, const pcl::PCLPointCloud2& blob, PcdEncoding encoding) {
+// The bytes of a binary or binary_compressed file, formed in memory by PCL. PCL's own file writers
+// for these map the output and copy into the mapping, which dies of SIGBUS when the filesystem
+// cannot back a page (found filling a tmpfs; docs/RELIABILITY.md, Full disk); written through a
+// stream instead, a full disk is an error that names the file.
+std::string EncodeBlob(const pcl::PCLPointCloud2& blob, PcdEncoding encoding) {
   pcl::PCDWriter writer;
   const Eigen::Vector4f origin = Eigen::Vector4f::Zero();
   const Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();
-  switch (encoding) {
-    case PcdEncoding::kAscii:
-      // 9 significant digits make every float round-trip exactly.
-      return writer.writeASCII(file, blob, origin, orientation, 9);
-    case PcdEncoding::kBinary:
-      return writer.writeBinary(file, blob, origin, orientation);
-    case PcdEncoding::kBinaryCompressed:
-      return writer.writeBinaryCompressed(file, blob, origin, orientation);
+  if (encoding == PcdEncoding::kBinary) {
+    std::string bytes = writer.generateHeaderBinary(blob, origin, orientation) + "DATA binary\n";
+    bytes.append(reinterpret_cast<const char*>(blob.data.data()), blob.data.size());
+    return bytes;
   }
-  return -1;
+  std::ostringstream out;
+  if (writer.writeBinaryCompressed(out, blob, origin, orientation) != 0) {
+    throw std::runtime_error("PCL cannot compress the cloud");
+  }
+  return std::move(out).str();
 }
 
 }  // namespace
@@ -167,13 +174,27 @@ void WritePcd(const fs::path& path, const PointCloud& cloud, PcdEncoding encodin
   SilencePcl();
   const pcl::PCLPointCloud2 blob = ToBlob(cloud);
   WriteAtomically(path, [&](const fs::path& temporary) {
-    int result = -1;
     try {
-      result = WriteBlob(temporary.string(), blob, encoding);
+      if (encoding != PcdEncoding::kAscii) {
+        WriteTextFile(temporary, EncodeBlob(blob, encoding));
+        return;
+      }
+      // 9 significant digits make every float round-trip exactly. PCL does not check its stream,
+      // so the file is read back: one cut short by a full disk has fewer points than declared.
+      if (pcl::PCDWriter().writeASCII(temporary.string(), blob, Eigen::Vector4f::Zero(),
+                                      Eigen::Quaternionf::Identity(), 9) < 0) {
+        throw std::runtime_error("PCL cannot write it");
+      }
+      try {
+        ReadPcd(temporary);
+      } catch (const InputError&) {
+        throw InputError(path, "cannot write (disk full?)");
+      }
+    } catch (const InputError& e) {
+      throw InputError(path, e.what());  // the final name, not the temporary one
     } catch (const std::exception& e) {
       throw InputError(path, std::string("cannot be written: ") + e.what());
     }
-    if (result < 0) throw InputError(path, "cannot be written");
   });
 }
 

@@ -9,9 +9,6 @@ set_tests_properties(kill_trials PROPERTIES LABELS "app;reliability" TIMEOUT 900
 add_test(NAME full_disk_and_read_only_project
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/full_disk.py
                  --tessera $<TARGET_FILE:tessera> --source ${CMAKE_SOURCE_DIR}
-                 --work ${CMAKE_BINARY_DIR}/test_data/full_disk
-                 # Open finding: synth once died of SIGBUS on a full disk (docs/RELIABILITY.md,
-                 # Full disk); scripts/reliability.sh still runs that case.
-                 --skip "generate a synth folder")
+                 --work ${CMAKE_BINARY_DIR}/test_data/full_disk)
 set_tests_properties(full_disk_and_read_only_project PROPERTIES LABELS "app;reliability"
                      TIMEOUT 900 SKIP_RETURN_CODE 77)

@@ -1,6 +1,8 @@
 #include "io/pcd/pcd_file.h"
 
 #include <gtest/gtest.h>
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/io/pcd_io.h>
 
 #include <cmath>
 #include <cstring>
@@ -45,6 +47,32 @@ void ExpectInputError(F&& f, const fs::path& path, const std::string& words) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.where(), path.string());
     EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+  }
+}
+
+// WritePcd forms binary files in memory, because PCL's file writers map their output and die of
+// SIGBUS on a full disk: the bytes must still be those PCL's writer gives for the same cloud.
+TEST(PcdFile, BinaryFilesHoldTheBytesOfPclsOwnWriter) {
+  TempDir dir;
+  for (const PcdEncoding encoding : {PcdEncoding::kBinary, PcdEncoding::kBinaryCompressed}) {
+    const fs::path ours = dir / "ours.pcd", theirs = dir / "pcl.pcd";
+    WritePcd(ours, testing::SyntheticFrame(kSmall), encoding);
+    pcl::PCLPointCloud2 blob;
+    Eigen::Vector4f origin;
+    Eigen::Quaternionf orientation;
+    int version = 0;
+    ASSERT_EQ(pcl::PCDReader().read(ours.string(), blob, origin, orientation, version), 0);
+    pcl::PCDWriter writer;
+    ASSERT_EQ(encoding == PcdEncoding::kBinary
+                  ? writer.writeBinary(theirs.string(), blob, origin, orientation)
+                  : writer.writeBinaryCompressed(theirs.string(), blob, origin, orientation),
+              0);
+    // PCL's writer leaves its mapping's page-rounding as zeros after the data; readers ignore them.
+    const std::string mine = ReadFileBytes(ours), pcl = ReadFileBytes(theirs);
+    ASSERT_LE(mine.size(), pcl.size());
+    EXPECT_EQ(mine, pcl.substr(0, mine.size())) << static_cast<int>(encoding);
+    EXPECT_EQ(pcl.find_first_not_of('\0', mine.size()), std::string::npos);
+    EXPECT_LT(pcl.size() - mine.size(), 4096u);
   }
 }
 
