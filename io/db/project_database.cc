@@ -1,10 +1,13 @@
 #include "io/db/project_database.h"
 
 #include <sqlite3.h>
+#include <sys/stat.h>
 #include <sys/statvfs.h>
 
 #include <array>
 #include <fstream>
+#include <map>
+#include <mutex>
 #include <stdexcept>
 #include <utility>
 
@@ -38,6 +41,45 @@ void CheckIsSqliteFile(const fs::path& path) {
       std::string_view(header.data(), header.size()) != kSqliteHeader) {
     throw InputError(path, "not a Tessera project (not an SQLite database)");
   }
+}
+
+// Closing any descriptor of a file drops every POSIX lock the process holds on it, SQLite's
+// included; SQLite then takes this process's connections for gone, and a writer elsewhere that
+// closes may checkpoint and delete the -wal and -shm files under them, which then read "database
+// disk image is malformed" (found with the Studio open among many writers: its session stays
+// open while each vote opens and closes a second connection; docs/RELIABILITY.md, Many writers).
+// So the header check, which opens and closes the file, runs only while this process has no
+// connection to the file: one that is open has shown it to be a database already.
+class ConnectionsOfThisProcess {
+ public:
+  // Counts a connection about to be opened on `id`, checking the header first when it is the
+  // only one.
+  void Add(const ProjectDatabase::FileId& id, const fs::path& path) {
+    const std::lock_guard lock(mutex_);
+    if (count_[id] == 0) CheckIsSqliteFile(path);
+    ++count_[id];
+  }
+  void Remove(const ProjectDatabase::FileId& id) {
+    const std::lock_guard lock(mutex_);
+    if (--count_[id] == 0) count_.erase(id);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::map<ProjectDatabase::FileId, int> count_;
+};
+
+ConnectionsOfThisProcess& Connections() {
+  static ConnectionsOfThisProcess connections;
+  return connections;
+}
+
+// The file's device and inode (two names of one file are one file); {0, 0} when it cannot be
+// looked up, which CheckIsSqliteFile then reports.
+ProjectDatabase::FileId IdOf(const fs::path& path) {
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0) return {0, 0};
+  return {static_cast<uint64_t>(info.st_dev), static_cast<uint64_t>(info.st_ino)};
 }
 
 // A busy timeout that polls often. SQLite's own backs off to 100 ms between tries, so a writer
@@ -173,7 +215,17 @@ void ProjectDatabase::Create(const fs::path& path) {
 }
 
 ProjectDatabase ProjectDatabase::Open(const fs::path& path, Access access) {
-  CheckIsSqliteFile(path);
+  const FileId id = IdOf(path);
+  Connections().Add(id, path);
+  try {
+    return OpenCounted(path, access, id);
+  } catch (...) {
+    Connections().Remove(id);
+    throw;
+  }
+}
+
+ProjectDatabase ProjectDatabase::OpenCounted(const fs::path& path, Access access, FileId id) {
   // A project in WAL mode is not even readable without its -shm file, which a read-only
   // filesystem cannot hold; SQLite would only say it cannot open the file.
   if (OnReadOnlyFilesystem(path)) {
@@ -197,12 +249,18 @@ ProjectDatabase ProjectDatabase::Open(const fs::path& path, Access access) {
     sqlite::Exec(snapshot.get(), "PRAGMA query_only = ON");
     file = std::move(snapshot);
   }
-  return ProjectDatabase(path, file.release(), snapshot.release(), version, access);
+  return ProjectDatabase(path, file.release(), snapshot.release(), version, access, id);
 }
 
 ProjectDatabase::ProjectDatabase(fs::path path, sqlite3* db, sqlite3* snapshot, int version,
-                                 Access access)
-    : path_(std::move(path)), db_(db), snapshot_(snapshot), version_(version), access_(access) {}
+                                 Access access, FileId id)
+    : path_(std::move(path)),
+      db_(db),
+      snapshot_(snapshot),
+      version_(version),
+      access_(access),
+      id_(id),
+      counted_(true) {}
 
 ProjectDatabase::ProjectDatabase(ProjectDatabase&& other) noexcept
     : path_(std::move(other.path_)),
@@ -210,7 +268,9 @@ ProjectDatabase::ProjectDatabase(ProjectDatabase&& other) noexcept
       snapshot_(std::exchange(other.snapshot_, nullptr)),
       version_(other.version_),
       migrated_(other.migrated_),
-      access_(other.access_) {}
+      access_(other.access_),
+      id_(other.id_),
+      counted_(std::exchange(other.counted_, false)) {}
 
 ProjectDatabase& ProjectDatabase::operator=(ProjectDatabase&& other) noexcept {
   if (this != &other) {
@@ -221,6 +281,8 @@ ProjectDatabase& ProjectDatabase::operator=(ProjectDatabase&& other) noexcept {
     version_ = other.version_;
     migrated_ = other.migrated_;
     access_ = other.access_;
+    id_ = other.id_;
+    counted_ = std::exchange(other.counted_, false);
   }
   return *this;
 }
@@ -231,6 +293,7 @@ void ProjectDatabase::Close() noexcept {
   sqlite::ConnectionCloser close;
   if (snapshot_ != nullptr) close(std::exchange(snapshot_, nullptr));
   if (db_ != nullptr) close(std::exchange(db_, nullptr));
+  if (std::exchange(counted_, false)) Connections().Remove(id_);
 }
 
 int ProjectDatabase::SchemaVersion() const { return version_; }

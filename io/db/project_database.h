@@ -234,6 +234,7 @@ struct RecordingImport {
 class ProjectDatabase {
  public:
   enum class Access { kRead, kWrite };
+  using FileId = std::pair<uint64_t, uint64_t>;  // device and inode
 
   // Creates a new project at `path`; InputError if the file exists or the folder is missing.
   static void Create(const std::filesystem::path& path);
@@ -376,7 +377,8 @@ class ProjectDatabase {
 
  private:
   ProjectDatabase(std::filesystem::path path, sqlite3* db, sqlite3* snapshot, int version,
-                  Access access);
+                  Access access, FileId id);
+  static ProjectDatabase OpenCounted(const std::filesystem::path& path, Access access, FileId id);
   void Close() noexcept;
   // Runs `body` in one BEGIN IMMEDIATE transaction on the file, after any pending migrations;
   // rolls everything back when it throws.
@@ -392,6 +394,8 @@ class ProjectDatabase {
   int version_ = 0;
   bool migrated_ = false;
   Access access_ = Access::kRead;
+  FileId id_{0, 0};
+  bool counted_ = false;  // among this process's connections to the file (project_database.cc)
 };
 
 }  // namespace tessera

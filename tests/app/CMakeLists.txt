@@ -5,7 +5,7 @@ tessera_add_test(tessera_jobs_test
   LIBS tessera_jobs SQLite::SQLite3 nlohmann_json::nlohmann_json)
 tessera_add_test(tessera_many_writers_test
   SOURCES many_writers_test.cc
-  LIBS tessera_jobs SQLite::SQLite3
+  LIBS tessera_jobs tessera_ui SQLite::SQLite3
   LABELS app)
 tessera_add_test(tessera_cli_test
   SOURCES cli_test.cc cli_votes_test.cc cli_labels_test.cc cli_tessellations_test.cc

@@ -1,11 +1,14 @@
 // Many writers on one project (docs/RELIABILITY.md, "Many writers"): four annotator processes
 // cast 2,000 votes each, one `tessera vote` at a time (CastVote, as the CLI and the Studio do),
-// while a fifth process computes the labels in a loop.
+// while a fifth process computes the labels in a loop and the Studio is open in a sixth.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <stdlib.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <QApplication>
+#include <QStatusBar>
 #include <algorithm>
 #include <cstdio>
 #include <exception>
@@ -19,6 +22,9 @@
 #include "io/db/project_database.h"
 #include "io/fixtures/fixture_recordings.h"
 #include "tests/support/test_support.h"
+#include "ui/annotate_view.h"
+#include "ui/main_window.h"
+#include "ui/review_view.h"
 
 namespace tessera {
 namespace {
@@ -78,6 +84,7 @@ int ReadLabels(const std::filesystem::path& project, int stop_fd) {
       if (labels.size() != kAttributes.size()) return 4;
       std::map<std::string, std::map<int, int>> by_writer;
       for (const LabelVote& v : inputs.votes) {
+        if (v.annotator == "studio") continue;  // votes as the annotator at the Studio pleases
         const int person = v.person == kPersons[0] ? 0 : 1;
         const auto attribute = std::find(kAttributes.begin(), kAttributes.end(), v.attribute);
         by_writer[v.annotator][person * 5 + static_cast<int>(attribute - kAttributes.begin())] =
@@ -97,6 +104,42 @@ int ReadLabels(const std::filesystem::path& project, int stop_fd) {
     std::fprintf(stderr, "reader: %s\n", error.what());
     return 1;
   }
+}
+
+// The Studio open on the project with an annotator at work, until told to stop: what its poll
+// timer does (re-read every view the project's commits touch) with the Review page shown, then a
+// vote from the Annotate page. Every message a view shows is an error, as is a poll that fails.
+int RunStudio(const std::filesystem::path& project, int stop_fd) {
+  setenv("QT_QPA_PLATFORM", "offscreen", 1);
+  int argc = 1;
+  char name[] = "studio";
+  char* argv[] = {name, nullptr};
+  const QApplication app(argc, argv);
+  ui::MainWindow window("studio");
+  if (!window.OpenProject(QString::fromStdString(project.string()))) return 6;
+  window.show();
+  int rounds = 0, votes = 0, errors = 0;
+  const auto counter = [&](const char* where) {
+    return [&errors, where](const QString& text) {
+      std::fprintf(stderr, "studio: %s: %s\n", where, qPrintable(text));
+      ++errors;
+    };
+  };
+  const auto count = counter("poll");
+  QObject::connect(window.annotateView(), &ui::AnnotateView::message, counter("annotate"));
+  QObject::connect(window.reviewView(), &ui::ReviewView::message, counter("review"));
+  const QString status = window.statusBar()->currentMessage();
+  for (char stop = 0; read(stop_fd, &stop, 1) != 1; ++rounds) {
+    window.ShowReview();
+    window.PollProject();
+    if (window.statusBar()->currentMessage() != status) count(window.statusBar()->currentMessage());
+    window.ShowAnnotate();
+    votes += window.annotateView()->Vote(VoteValue::kYes) ? 1 : 0;
+    QCoreApplication::processEvents();
+  }
+  std::printf("studio: %d refreshes, %d votes, %d errors\n", rounds, votes, errors);
+  std::fflush(stdout);
+  return errors == 0 && rounds >= 10 ? 0 : 7;
 }
 
 TEST(ManyWriters, FourAnnotatorsAndALabelReaderLoseNothingAndSeeSnapshots) {
@@ -120,6 +163,12 @@ TEST(ManyWriters, FourAnnotatorsAndALabelReaderLoseNothingAndSeeSnapshots) {
     close(stop[1]);
     _exit(ReadLabels(project, stop[0]));
   }
+  const pid_t studio = fork();
+  ASSERT_GE(studio, 0);
+  if (studio == 0) {
+    close(stop[1]);
+    _exit(RunStudio(project, stop[0]));
+  }
   close(stop[0]);
   std::vector<pid_t> writers;
   for (int w = 0; w < kWriters; ++w) {
@@ -133,14 +182,17 @@ TEST(ManyWriters, FourAnnotatorsAndALabelReaderLoseNothingAndSeeSnapshots) {
     ASSERT_EQ(waitpid(child, &status, 0), child);
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "writer status " << status;
   }
-  ASSERT_EQ(write(stop[1], "s", 1), 1);
+  ASSERT_EQ(write(stop[1], "ss", 2), 2);  // one byte for each of the reader and the Studio
   close(stop[1]);
-  int status = 0;
-  ASSERT_EQ(waitpid(reader, &status, 0), reader);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "reader status " << status;
+  for (const auto& [child, what] : {std::pair{reader, "reader"}, std::pair{studio, "studio"}}) {
+    int status = 0;
+    ASSERT_EQ(waitpid(child, &status, 0), child);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << what << " status " << status;
+  }
 
   const auto db = ProjectDatabase::Open(project, ProjectDatabase::Access::kRead);
-  const auto votes = db.Votes();
+  std::vector<VoteRow> votes = db.Votes();
+  std::erase_if(votes, [](const VoteRow& v) { return v.annotator == "studio"; });
   EXPECT_EQ(votes.size(), static_cast<size_t>(kWriters * kPairs));
   for (const VoteRow& v : votes) {
     const int pair =
@@ -151,9 +203,14 @@ TEST(ManyWriters, FourAnnotatorsAndALabelReaderLoseNothingAndSeeSnapshots) {
     EXPECT_EQ(v.value, AsVote(ValueOf(last))) << v.annotator << " " << pair;
   }
   // Every vote is a change, so the history holds each one of them.
-  size_t history = 0;
-  for (const std::string& person : kPersons) history += db.VoteHistory(person).size();
+  size_t history = 0, studio_history = 0;
+  for (const std::string& person : kPersons) {
+    for (const VoteChange& change : db.VoteHistory(person)) {
+      ++(change.annotator == "studio" ? studio_history : history);
+    }
+  }
   EXPECT_EQ(history, static_cast<size_t>(kWriters * kVotesPerWriter));
+  EXPECT_GE(studio_history, 1u);
 }
 
 }  // namespace

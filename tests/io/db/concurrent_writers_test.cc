@@ -103,3 +103,50 @@ TEST(ConcurrentWriters, TwoProcessesWritingAtOnceLoseNothing) {
 
 }  // namespace
 }  // namespace tessera
+
+namespace tessera {
+namespace {
+
+// Opening a second connection in a process that holds one must not drop the first's locks: the
+// header check used to open and close the file, which releases every POSIX lock of the process
+// on it, so another process's connection took itself for the last one when it closed and deleted
+// the -wal and -shm files under the first (docs/RELIABILITY.md, Many writers). The process that
+// holds the connections is the child: SQLite's state must not cross a fork.
+TEST(ConcurrentWriters, ASecondConnectionKeepsTheFirstsLocks) {
+  testing::TempDir dir;
+  const auto project = dir / "p.db";
+  ProjectDatabase::Create(project);
+  std::fflush(nullptr);
+  int ready[2], go[2];
+  ASSERT_EQ(pipe(ready), 0);
+  ASSERT_EQ(pipe(go), 0);
+  const pid_t holder = fork();
+  ASSERT_GE(holder, 0);
+  if (holder == 0) {
+    try {
+      const auto held = ProjectDatabase::Open(project, ProjectDatabase::Access::kRead);
+      held.Attributes();  // read once: in WAL mode the connection now keeps a shared lock
+      ProjectDatabase::Open(project, ProjectDatabase::Access::kRead);  // opened and closed
+      char byte = 'r';
+      if (write(ready[1], &byte, 1) != 1 || read(go[0], &byte, 1) != 1) _exit(2);
+      held.Attributes();
+      _exit(0);
+    } catch (const std::exception& error) {
+      std::fprintf(stderr, "holder: %s\n", error.what());
+      _exit(1);
+    }
+  }
+  char byte = 0;
+  ASSERT_EQ(read(ready[0], &byte, 1), 1);
+  ProjectDatabase::Open(project, ProjectDatabase::Access::kWrite).AddAnnotator("other");
+  // This connection was not the last: it must have left the write-ahead log in place.
+  EXPECT_TRUE(std::filesystem::exists(project.string() + "-wal"));
+  EXPECT_TRUE(std::filesystem::exists(project.string() + "-shm"));
+  ASSERT_EQ(write(go[1], "g", 1), 1);
+  int status = 0;
+  ASSERT_EQ(waitpid(holder, &status, 0), holder);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "holder status " << status;
+}
+
+}  // namespace
+}  // namespace tessera
