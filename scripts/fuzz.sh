@@ -15,7 +15,7 @@ cmake --build --preset fuzz
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
   targets=(pcd vote_csv synth_config model_file srl_files image_header grabber_xml recordings cad60
-    pcl_svm)
+    pcl_svm dataset feature_cache)
 fi
 shared=../shared/realdata
 work=build/fuzz/work
@@ -32,15 +32,27 @@ for t in "${targets[@]}"; do
     image_header) [ -d "$shared" ] && cp -n "$shared"/pcl-grabber/*.tiff "$corpus"/ ;;
     pcl_svm) [ -d "$shared" ] && cp -n "$shared"/pcl-people/*.yaml "$corpus"/ ;;
   esac
+  # The dataset target (tests/fuzz/dataset_fuzz.cc): a dataset file is mostly HDF5 metadata,
+  # ~90 kB even for one sample; libhdf5 allocates the size a metadata block claims before its
+  # read, bounded by the file's length, fails, so the memory used (-rss_limit_mb) is the measure
+  # there, not the size asked for; and libhdf5's own leaks (its caches, 56 bytes of a failed open)
+  # are not ours: the target checks that no HDF5 object is left open instead (docs/RELIABILITY.md,
+  # Fuzzing).
+  max_len=65536 leaks=1 malloc_limit=512 may_return_null=0
+  if [ "$t" = dataset ]; then
+    max_len=131072 leaks=0 malloc_limit=100000000 may_return_null=1
+  fi
+  export ASAN_OPTIONS=allocator_may_return_null=$may_return_null:detect_leaks=$leaks
   regressions=()
   [ -d tests/fuzz/regressions/"$t" ] && regressions=(tests/fuzz/regressions/"$t"/*)
   if [ ${#regressions[@]} -gt 0 ]; then
-    build/fuzz/tests/fuzz/"$t"_fuzz -rss_limit_mb=2048 -malloc_limit_mb=512 "${regressions[@]}"
+    build/fuzz/tests/fuzz/"$t"_fuzz -rss_limit_mb=2048 -malloc_limit_mb="$malloc_limit" \
+      -detect_leaks="$leaks" "${regressions[@]}"
   fi
   echo "fuzz: $t for ${seconds}s"
   build/fuzz/tests/fuzz/"$t"_fuzz -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-    -malloc_limit_mb=512 -max_len=65536 -print_final_stats=1 \
-    -artifact_prefix="build/fuzz/findings/$t/" "$corpus" 2>"$work/$t.log" ||
+    -malloc_limit_mb="$malloc_limit" -max_len="$max_len" -detect_leaks="$leaks" \
+    -print_final_stats=1 -artifact_prefix="build/fuzz/findings/$t/" "$corpus" 2>"$work/$t.log" ||
     { echo "fuzz: $t found a fault, see $work/$t.log and build/fuzz/findings/$t/" >&2; exit 1; }
   grep -E "stat::number_of_executed_units|stat::peak_rss_mb" "$work/$t.log" | sed "s/^/fuzz: $t: /"
 done

@@ -8,6 +8,8 @@
 #include <cstring>
 
 #include "core/util/error.h"
+#include "io/dataset/hdf5_layout_check.h"
+#include "io/dataset/hdf5_layout_check.h"
 
 namespace tessera::hdf5 {
 namespace {
@@ -150,6 +152,7 @@ Group OpenGroup(hid_t parent, const std::string& name, const std::filesystem::pa
 Dataset OpenDataset(hid_t parent, const std::string& name, const std::filesystem::path& path,
                     hid_t dapl) {
   if (!Exists(parent, name)) throw InputError(path, "malformed dataset file: no dataset " + name);
+  CheckChunkDimensions(parent, name, path);
   return Dataset(Check(H5Dopen2(parent, name.c_str(), dapl), path, "cannot open " + name));
 }
 

@@ -491,6 +491,29 @@ TEST(DatasetFileTest, ReaderRefusesSizesTheFileDoesNotHold) {
   }
 }
 
+// Found by the dataset fuzz target: the root group's object header claims 2 PB. libhdf5 asks for
+// that much before its read, bounded by the file's length, would fail; malloc refuses, and the
+// file is one line (docs/RELIABILITY.md, Fuzzing). Smaller claims (8 and 20 GB, checked by hand)
+// get the memory untouched and fail at the read.
+TEST(DatasetFileTest, AnObjectHeaderClaimingPetabytesIsOneLine) {
+  const fs::path path = testing::SourcePath(
+      "tests/fuzz/regressions/dataset/root_object_header_claiming_2_petabytes.h5");
+  const std::string error = ErrorOf([&] { DatasetReader::Open(path); }, path);
+  EXPECT_NE(error.find("cannot open"), std::string::npos) << error;
+  EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0);
+}
+
+// Found by the dataset fuzz target: a chunked layout of 0 dimensions for a dataspace of 1, which
+// libhdf5 1.10 divides by in H5Dopen (SIGFPE). The layout is checked from the file's bytes first.
+TEST(DatasetFileTest, AChunkLayoutOfAnotherRankIsOneLine) {
+  const fs::path path =
+      testing::SourcePath("tests/fuzz/regressions/dataset/chunk_layout_of_rank_0.h5");
+  const std::string error = ErrorOf([&] { DatasetReader::Open(path); }, path);
+  EXPECT_NE(error.find("declares chunks of another rank than its data"), std::string::npos)
+      << error;
+  EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0);
+}
+
 // A full disk, simulated with the file size limit: writes past it fail with EFBIG. (The limit
 // also holds for the in-memory file that takes the last writes of an abandoned file, so it is
 // lifted before the writer goes away; FullDiskBecomesAnInputError checks the whole path.)
