@@ -9,7 +9,6 @@
 
 #include "core/util/error.h"
 #include "io/dataset/hdf5_layout_check.h"
-#include "io/dataset/hdf5_layout_check.h"
 
 namespace tessera::hdf5 {
 namespace {
@@ -331,11 +330,22 @@ std::vector<hsize_t> Dimensions(hid_t dataset, const std::filesystem::path& path
 
 void CheckClaimedSize(hid_t dataset, size_t element_bytes, const std::filesystem::path& path,
                       const std::string& name) {
-  long double claimed = static_cast<long double>(element_bytes);
+  // The file's element may be larger than the one read: libhdf5 converts through a buffer of the
+  // file's (a label of 4 GB per element in a 96 kB file took 4 GB and 10 s; found by the dataset
+  // fuzz target).
+  const Datatype file_type(Check(H5Dget_type(dataset), path, "cannot read " + name));
+  long double claimed =
+      static_cast<long double>(std::max(element_bytes, H5Tget_size(file_type.get())));
   for (const hsize_t d : Dimensions(dataset, path)) claimed *= static_cast<long double>(d);
   constexpr long double kDeflateMaxRatio = 1032.0L;
   constexpr long double kSlack = 1024.0L * 1024.0L;
-  const auto stored = static_cast<long double>(H5Dget_storage_size(dataset));
+  // The storage size is what the layout message says; a contiguous layout may claim more than
+  // the file holds (found by the dataset fuzz target: 4 GB in a 96 kB file), so the file's own
+  // size bounds it too.
+  const File file(Check(H5Iget_file_id(dataset), path, "cannot read " + name));
+  hsize_t file_bytes = 0;
+  CheckStatus(H5Fget_filesize(file.get(), &file_bytes), path, "cannot read " + name);
+  const auto stored = static_cast<long double>(std::min(H5Dget_storage_size(dataset), file_bytes));
   if (claimed > kDeflateMaxRatio * stored + kSlack) {
     throw InputError(path, "malformed dataset file: " + name + " claims " +
                                std::to_string(static_cast<double>(claimed)) + " bytes but stores " +
@@ -409,6 +419,13 @@ void ReadRows(hid_t dataset, hid_t mem_type, hsize_t first, hsize_t count, void*
   std::vector<hsize_t> dims = Dimensions(dataset, path);
   if (dims.empty() || first + count > dims[0]) {
     throw InputError(path, "malformed dataset file: " + name + " is too short");
+  }
+  const Datatype file_type(Check(H5Dget_type(dataset), path, "cannot read " + name));
+  if (H5Tget_size(file_type.get()) != H5Tget_size(mem_type)) {
+    // libhdf5 would convert through a buffer of the file's elements, whatever their claimed size.
+    throw InputError(path, "malformed dataset file: " + name + " has elements of " +
+                               std::to_string(H5Tget_size(file_type.get())) + " bytes, expected " +
+                               std::to_string(H5Tget_size(mem_type)));
   }
   std::vector<hsize_t> start(dims.size(), 0);
   start[0] = first;

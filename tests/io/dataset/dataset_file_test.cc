@@ -514,6 +514,16 @@ TEST(DatasetFileTest, AChunkLayoutOfAnotherRankIsOneLine) {
   EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0);
 }
 
+// Found by the dataset fuzz target: a label dataset whose element type claims 4 GB. libhdf5 read
+// it through a conversion buffer of that size, touched: 4 GB resident and 10 s for a 96 kB file.
+TEST(DatasetFileTest, AnElementTypeClaimingGigabytesIsOneLine) {
+  const fs::path path =
+      testing::SourcePath("tests/fuzz/regressions/dataset/label_element_of_4_gigabytes.h5");
+  const std::string error = ErrorOf([&] { DatasetReader::Open(path); }, path);
+  EXPECT_NE(error.find("claims"), std::string::npos) << error;
+  EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0);
+}
+
 // A full disk, simulated with the file size limit: writes past it fail with EFBIG. (The limit
 // also holds for the in-memory file that takes the last writes of an abandoned file, so it is
 // lifted before the writer goes away; FullDiskBecomesAnInputError checks the whole path.)
