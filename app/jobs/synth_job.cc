@@ -136,7 +136,6 @@ std::vector<SynthRecordingSummary> RenderAll(const std::vector<synth::RecordingP
               [&](size_t i, int, std::stop_token recording_stop) {
                 summaries[i] = RenderRecording(plans[i], context, recording_stop);
               });
-  progress.Report("rendering", total, total);
   return summaries;
 }
 

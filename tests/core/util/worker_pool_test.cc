@@ -48,7 +48,7 @@ TEST(ParallelFor, RunsEveryTaskOnceOnTheWorkersItNames) {
   }
 }
 
-TEST(ParallelFor, NoTasksIsNothingToDo) {
+TEST(ParallelFor, ZeroTasksRunNoBody) {
   bool ran = false;
   ParallelFor(0, {4}, [&](size_t, int, std::stop_token) { ran = true; });
   EXPECT_FALSE(ran);
