@@ -13,13 +13,30 @@ option(TESSERA_BUILD_TESTS "Build the tests" ON)
 option(TESSERA_BUILD_BENCH "Build the benchmarks" ON)
 option(TESSERA_BUILD_STUDIO "Build the Qt desktop application" ON)
 option(TESSERA_WERROR "Treat warnings as errors" OFF)
-option(TESSERA_FUZZ "Build the libFuzzer targets of tests/fuzz (clang-16, the fuzz preset)" OFF)
+option(TESSERA_FUZZ "Build the libFuzzer targets of tests/fuzz (clang-16, the sanitize preset)" OFF)
+
+# The build's time is mostly the same headers (PCL, Eigen, CLI11, nlohmann-json, gtest) parsed and
+# their inline code emitted again for every source file, and the linking of ~40 executables with
+# debug info: batches of sources compiled together and the mold linker cut a clean build to about a
+# third (docs/design.md, Build). -DCMAKE_UNITY_BUILD=OFF builds file by file.
+if(NOT DEFINED CMAKE_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+endif()
+find_program(TESSERA_MOLD mold)
+if(TESSERA_MOLD)
+  add_link_options(-fuse-ld=mold)
+endif()
 
 # Warnings apply to our own targets only; third-party headers come in as SYSTEM.
 # (-Wnull-dereference is left out: GCC 12 reports false positives inside libstdc++ at -O2.)
 set(TESSERA_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
     -Wcast-align -Woverloaded-virtual -Wconversion -Wsign-conversion
     -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+# In a batch, a class of a header holding a type of a source file's anonymous namespace is what
+# GCC warns of here; it is harmless in a single program and intended for the pimpl classes.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND TESSERA_WARNINGS -Wno-subobject-linkage)
+endif()
 if(TESSERA_WERROR)
   list(APPEND TESSERA_WARNINGS -Werror)
 endif()

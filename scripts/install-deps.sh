@@ -1,18 +1,19 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages Tessera needs. Idempotent, and silent when all are there.
-# Usage: scripts/install-deps.sh [fuzz]
+# Usage: scripts/install-deps.sh [sanitize]
 set -euo pipefail
 
 packages=(
-  cmake ninja-build g++ pkg-config git
+  cmake ninja-build g++ mold pkg-config git
   libeigen3-dev libopencv-dev libpcl-dev libsqlite3-dev libpng-dev libhdf5-dev hdf5-tools libdeflate-dev
   qt6-base-dev qt6-charts-dev libqt6opengl6-dev libgl-dev
   libcli11-dev nlohmann-json3-dev libboost-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth python3-numpy python3-h5py
 )
-# `install-deps.sh fuzz`: also clang-16 with libFuzzer (Debian's clang-14 cannot compile the tree).
-if [ "${1:-}" = fuzz ]; then
+# `install-deps.sh sanitize`: also clang-16 with libFuzzer, for the sanitize preset (Debian's
+# clang-14 cannot compile the tree).
+if [ "${1:-}" = sanitize ]; then
   packages+=(clang-16 libclang-rt-16-dev)
 fi
 

@@ -17,15 +17,11 @@ namespace {
 
 using namespace json_checks;
 
-std::string String(const Json& object, const char* field) {
-  return json_checks::String(object, "", field);
-}
-
 void ReadHeader(const Json& root, AttributeModel& m) {
-  m.attribute = String(root, "attribute");
+  m.attribute = String(root, "", "attribute");
   if (m.attribute.empty()) Fail("attribute", "empty");
-  m.feature_set = String(root, "feature_set");
-  const std::string boost = String(root, "boost");
+  m.feature_set = String(root, "", "feature_set");
+  const std::string boost = String(root, "", "boost");
   if (boost == ModelBoostName(BoostKind::kReal)) {
     m.kind = BoostKind::kReal;
   } else if (boost == ModelBoostName(BoostKind::kDiscrete)) {

@@ -1,11 +1,12 @@
 #pragma once
 
-// Private to core/synth: primitive builders shared by body*.cc and scene*.cc, and the skeleton
-// that body.cc poses and body_dress.cc dresses.
+// Private to core/synth: primitive builders shared by body*.cc and scene*.cc, the skeleton that
+// body.cc poses and body_dress.cc dresses, and the angle and step helpers every part shares.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string_view>
 
@@ -19,6 +20,10 @@ namespace tessera::synth::internal {
 
 constexpr double kPi = 3.14159265358979323846;
 inline double Deg(double deg) { return deg * kPi / 180.0; }
+// The motion planners' simulation step; frames are sampled from it.
+constexpr double kDt = 1.0 / 30.0;
+inline Eigen::Vector2d Dir(double a) { return {std::cos(a), std::sin(a)}; }
+inline double WrapAngle(double a) { return std::remainder(a, 2.0 * kPi); }
 
 Eigen::Matrix3d RotX(double a);
 Eigen::Matrix3d RotY(double a);

@@ -11,15 +11,14 @@ namespace tessera::synth {
 namespace {
 
 using internal::Deg;
+using internal::Dir;
 using internal::FloorView;
+using internal::kDt;
 using internal::kPi;
+using internal::WrapAngle;
 using V2 = Eigen::Vector2d;
 
-constexpr double kDt = 1.0 / 30.0;  // simulation step; frames are sampled from it
-
-double WrapAngle(double a) { return std::remainder(a, 2.0 * kPi); }
 double FacingSensor(const V2& p) { return std::atan2(-p.y(), -p.x()); }
-V2 Dir(double a) { return {std::cos(a), std::sin(a)}; }
 
 // Gait phase per metre: one cycle is two steps of 0.7 m at 1.75 m stature.
 double PhasePerMetre(const SequenceTiming& t) {

@@ -13,16 +13,15 @@ namespace tessera::synth {
 namespace {
 
 using internal::Deg;
+using internal::Dir;
 using internal::FloorView;
+using internal::kDt;
 using internal::kPi;
+using internal::WrapAngle;
 using V2 = Eigen::Vector2d;
 
-constexpr double kDt = 1.0 / 30.0;
 constexpr double kSeparation = 0.6;  // between people's floor positions (and seated knees)
 constexpr double kTransition = 1.0;  // seconds to sit down, stand up, bend
-
-V2 Dir(double a) { return {std::cos(a), std::sin(a)}; }
-double Wrap(double a) { return std::remainder(a, 2.0 * kPi); }
 
 enum class Activity { kWalk, kSit, kStandBy, kBend };
 
@@ -212,8 +211,8 @@ class HomePlanner {
     const V2 to = a.path.front() - a.pose.position;
     const double dist = to.norm();
     const double want = std::atan2(to.y(), to.x());
-    const double err = Wrap(want - a.pose.heading_rad);
-    a.pose.heading_rad = Wrap(a.pose.heading_rad + std::clamp(err, -3.0 * kDt, 3.0 * kDt));
+    const double err = WrapAngle(want - a.pose.heading_rad);
+    a.pose.heading_rad = WrapAngle(a.pose.heading_rad + std::clamp(err, -3.0 * kDt, 3.0 * kDt));
     const double v = std::abs(err) > Deg(60.0) ? 0.0 : a.speed * std::pow(std::cos(err), 2.0);
     const double moved = std::min(dist, v * kDt);
     const V2 next = a.pose.position + (dist > 1e-9 ? V2(moved * to / dist) : V2::Zero());
@@ -241,9 +240,9 @@ class HomePlanner {
   // At the destination: turn, then sit / stand / bend for a while, with an optional gesture.
   void Stay(Agent& a) {
     a.pose.stride = std::max(0.0, a.pose.stride - 4.0 * kDt);
-    const double err = Wrap(a.face - a.pose.heading_rad);
+    const double err = WrapAngle(a.face - a.pose.heading_rad);
     if (std::abs(err) > 0.05 && a.pose.sit == 0.0 && a.pose.bend == 0.0) {
-      a.pose.heading_rad = Wrap(a.pose.heading_rad + std::clamp(err, -2.5 * kDt, 2.5 * kDt));
+      a.pose.heading_rad = WrapAngle(a.pose.heading_rad + std::clamp(err, -2.5 * kDt, 2.5 * kDt));
       return;
     }
     a.timer -= kDt;

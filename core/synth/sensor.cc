@@ -1,12 +1,11 @@
 #include "core/synth/sensor.h"
 
 #include <Eigen/Geometry>
-#include <numbers>
+
+#include "core/synth/body_internal.h"
 
 namespace tessera::synth {
 namespace {
-
-double Radians(double degrees) { return degrees * std::numbers::pi / 180.0; }
 
 // Principal point at the image centre in the pixel-centre convention (docs/design.md): the optical
 // axis passes between the two middle columns of an even-width image, as for KinectV1Intrinsics.
@@ -55,8 +54,8 @@ CameraToWorld MountPose(const SensorMount& mount) {
   // A positive turn about the camera's x axis lifts z towards -y (up), so looking down is a
   // negative one; roll turns about the optical axis (same as FixtureCamera::Pose).
   const Eigen::Matrix3d tilt =
-      (Eigen::AngleAxisd(-Radians(mount.pitch_deg), Eigen::Vector3d::UnitX()) *
-       Eigen::AngleAxisd(Radians(mount.roll_deg), Eigen::Vector3d::UnitZ()))
+      (Eigen::AngleAxisd(-internal::Deg(mount.pitch_deg), Eigen::Vector3d::UnitX()) *
+       Eigen::AngleAxisd(internal::Deg(mount.roll_deg), Eigen::Vector3d::UnitZ()))
           .toRotationMatrix();
   CameraToWorld pose = CameraToWorld::Identity();
   pose.topLeftCorner<3, 3>() = level * tilt;

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "core/geometry/person_crop.h"
+#include "core/synth/body_internal.h"
 #include "core/synth/raycast.h"
 
 namespace tessera::synth {
@@ -16,7 +17,6 @@ namespace {
 constexpr double kSequence1IntervalS = 2.0;  // one frame per 45 degree step, a turn takes a while
 
 double Degrees(double rad) { return rad * 180.0 / std::numbers::pi; }
-double Radians(double deg) { return deg * std::numbers::pi / 180.0; }
 
 // (-180, 180]
 double WrapDegrees(double deg) {
@@ -48,11 +48,12 @@ SensorMount DrawMount(const MountRange& range, Rng& rng) {
 Lighting DrawLighting(bool controlled, const CameraToWorld& camera, Rng& rng) {
   Lighting light;
   double azimuth = rng.Uniform(0.0, 2.0 * std::numbers::pi);
-  double elevation = Radians(rng.Uniform(40.0, 80.0));
+  double elevation = internal::Deg(rng.Uniform(40.0, 80.0));
   if (controlled) {
     const Eigen::Vector3d optical_axis = camera.block<3, 1>(0, 2);
-    azimuth = std::atan2(-optical_axis.y(), -optical_axis.x()) + Radians(rng.Uniform(-30.0, 30.0));
-    elevation = Radians(rng.Uniform(20.0, 45.0));
+    azimuth =
+        std::atan2(-optical_axis.y(), -optical_axis.x()) + internal::Deg(rng.Uniform(-30.0, 30.0));
+    elevation = internal::Deg(rng.Uniform(20.0, 45.0));
   }
   light.direction_world =
       Eigen::Vector3d(std::cos(azimuth) * std::cos(elevation),
@@ -141,7 +142,7 @@ bool HandSeen(const IdealImage& ideal, const PrimitiveList& primitives, uint16_t
 // Standing, walking, sitting or bending, from the pose the motion planner gave.
 const char* PostureOf(const BodyPose& pose) {
   if (pose.sit >= 0.5) return "sitting";
-  if (pose.bend >= Radians(30.0)) return "bending";
+  if (pose.bend >= internal::Deg(30.0)) return "bending";
   if (pose.stride >= 0.2) return "walking";
   return "standing";
 }

@@ -51,10 +51,14 @@ tessera_add_test(core_evaluation_test
   LIBS tessera_core
   LABELS core)
 tessera_add_test(core_detection_test
-  SOURCES detection/detector_parts_test.cc detection/person_detector_test.cc
-    detection/detection_scene.cc
-  LIBS tessera_core tessera_io
+  SOURCES detection/detector_parts_test.cc
+  LIBS tessera_core
   LABELS core)
+tessera_add_test(core_person_detector_test  # every test uses the detector trained by TestSvm()
+  SOURCES detection/person_detector_test.cc detection/detection_scene.cc
+  LIBS tessera_core tessera_io
+  LABELS core
+  ONE_PROCESS)
 tessera_add_test(core_tracking_test
   SOURCES tracking/tracking_test.cc
   LIBS tessera_core

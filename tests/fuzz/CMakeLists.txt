@@ -1,4 +1,4 @@
-# One fuzz target per reader (docs/RELIABILITY.md, Fuzzing). With TESSERA_FUZZ (the fuzz preset,
+# One fuzz target per reader (docs/RELIABILITY.md, Fuzzing). With TESSERA_FUZZ (the sanitize preset,
 # clang-16) they are libFuzzer executables that scripts/fuzz.sh runs; in the ordinary build each
 # is a replay test over its seed corpus and the inputs of past findings.
 set(TESSERA_FUZZ_TARGETS pcd vote_csv synth_config model_file srl_files image_header grabber_xml

@@ -11,15 +11,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "tests/core/classifier/classifier_test_support.h"
+
 namespace tessera {
 namespace {
 
 using Json = nlohmann::ordered_json;
-
-const TessellationSet& DefaultSet() {
-  static const TessellationSet set = GenerateTessellations();
-  return set;
-}
 
 // A small valid model: 7 voxels of the default set, one stump on each.
 AttributeModel SmallModel() {
@@ -48,10 +45,6 @@ std::string Damaged(const std::function<void(Json&)>& damage) {
   Json j = Json::parse(ModelToJson(SmallModel()));
   damage(j);
   return ErrorOf(j.dump());
-}
-
-bool SameBits(double a, double b) {
-  return std::bit_cast<uint64_t>(a) == std::bit_cast<uint64_t>(b);
 }
 
 void ExpectSameModel(const AttributeModel& a, const AttributeModel& b) {

@@ -15,16 +15,12 @@
 #include "core/classifier/voxel_lookup.h"
 #include "core/features/preprocess.h"
 #include "core/features/voxel_features.h"
+#include "tests/core/classifier/classifier_test_support.h"
 
 namespace tessera {
 namespace {
 
 constexpr float kNan = std::numeric_limits<float>::quiet_NaN();
-
-const TessellationSet& DefaultSet() {
-  static const TessellationSet set = GenerateTessellations();
-  return set;
-}
 
 struct CloudSpec {
   size_t points = 3000;
@@ -283,11 +279,6 @@ TEST(Classifier, IsMovable) {
   Classifier b = std::move(a);
   EXPECT_EQ(b.Classify(cloud).score, ReferenceScore(model, cloud));
   EXPECT_EQ(b.model().stumps.size(), 20u);
-}
-
-bool SameBits(double a, double b) {
-  return (std::isnan(a) && std::isnan(b)) ||
-         std::bit_cast<uint64_t>(a) == std::bit_cast<uint64_t>(b);
 }
 
 // Every wanted feature of a sample of the default voxels against ComputeFeaturesOfPoints, bit

@@ -15,7 +15,7 @@ constexpr int kU0 = 20, kU1 = 44, kV0 = 5, kV1 = 48;  // the person's pixels [u0
 Intrinsics Camera() { return {kW, kH, 50.0, 50.0, 32.0, 24.0}; }
 
 // The camera 0.9 m above the floor, looking along world x (camera x right, y down, z forward).
-CameraToWorld Pose() {
+CameraToWorld CameraPose() {
   CameraToWorld m = CameraToWorld::Identity();
   m.topLeftCorner<3, 3>() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
   m(2, 3) = 0.9;
@@ -41,7 +41,8 @@ Frame PersonWithMixedEdge() {
 size_t Kept(const Frame& f, const CutOutParams& params) {
   PersonRegion region;
   region.mask_value = 1;
-  return CutOutPerson(f.depth, cv::Mat(), f.mask, region, Camera(), Pose(), params).crop.size();
+  return CutOutPerson(f.depth, cv::Mat(), f.mask, region, Camera(), CameraPose(), params)
+      .crop.size();
 }
 
 TEST(CutOutPerson, DropsTheMixedPixelsAlongTheEdgeAndKeepsTheBody) {

@@ -157,8 +157,8 @@ TEST(LabelTable, TheControlAttributeIsASeededCoinWhateverTheVotes) {
   EXPECT_NEAR(yes, 101.5, 3 * 7.1);                  // a fair coin: 203 persons, sd 7.1
   inputs.control_seed = 1;
   int changed = 0;
-  for (const PersonLabel& p : ComputeLabels(inputs)[0].persons)
-    changed += p.label != ControlCoin(p.person, 0);
+  const auto reseeded = ComputeLabels(inputs);  // kept: a range over a temporary's member dangles
+  for (const PersonLabel& p : reseeded[0].persons) changed += p.label != ControlCoin(p.person, 0);
   EXPECT_GT(changed, 60);  // another seed, another coin
   EXPECT_TRUE(ConflictQueue(labels).empty());
 }

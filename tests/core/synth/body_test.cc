@@ -10,8 +10,6 @@
 namespace tessera::synth {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 PersonSpec Person(Sex sex) {
   PersonSpec p;
   p.code = sex == Sex::kMale ? "test_m" : "test_f";
@@ -52,7 +50,7 @@ double LowestKept(const Primitive& p) {
   double z = 1e9;
   for (int i = 0; i <= 60; ++i) {
     for (int j = 0; j < 60; ++j) {
-      const double theta = kPi * i / 60.0, phi = 2.0 * kPi * j / 60.0;
+      const double theta = std::numbers::pi * i / 60.0, phi = 2.0 * std::numbers::pi * j / 60.0;
       const Eigen::Vector3d unit(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
                                  std::cos(theta));
       const Eigen::Vector3d x = p.centre + p.rotation * unit.cwiseProduct(p.radii);
@@ -103,7 +101,7 @@ TEST(Body, WalkingKeepsAFootOnTheFloor) {
   pose.stride = 1.0;
   double max_lift = 0.0;
   for (int i = 0; i < 16; ++i) {
-    pose.gait_phase = i * kPi / 8.0;
+    pose.gait_phase = i * std::numbers::pi / 8.0;
     const BodyModel b = BuildBody(p, pose, 1);
     EXPECT_NEAR(MinZ(b.primitives, Part::kFoot), 0.0, 1e-6) << "phase " << pose.gait_phase;
     double top = 0.0;
@@ -291,7 +289,7 @@ TEST(Body, PointingHandIsForwardAlongTheHeading) {
   const PersonSpec p = Person(Sex::kMale);
   BodyPose pose;
   pose.position = {2.0, 1.0};
-  pose.heading_rad = kPi / 2.0;  // facing +y
+  pose.heading_rad = std::numbers::pi / 2.0;  // facing +y
   pose.gesture = Gesture::kPoint;
   const BodyModel b = BuildBody(p, pose, 1);
   EXPECT_GT(b.hands[1].world.y() - 1.0, 0.5);
@@ -326,7 +324,7 @@ TEST(Body, GlassesAreInFrontOfTheFace) {
   PersonSpec p = Person(Sex::kMale);
   p.appearance.glasses = true;
   BodyPose pose;
-  pose.heading_rad = kPi;  // facing the sensor from +x
+  pose.heading_rad = std::numbers::pi;  // facing the sensor from +x
   pose.position = {3.0, 0.0};
   const BodyModel b = BuildBody(p, pose, 1);
   int glasses = 0;

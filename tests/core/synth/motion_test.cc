@@ -9,15 +9,14 @@
 namespace tessera::synth {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 View LevelView(double height, double pitch_deg = 0.0) {
   View v;
   v.intrinsics = {512, 424, 365.0, 365.0, 255.5, 211.5};
   Eigen::Matrix3d level;
   level << 0, 0, 1, -1, 0, 0, 0, -1, 0;
   v.camera_to_world.topLeftCorner<3, 3>() =
-      level * Eigen::AngleAxisd(-pitch_deg * kPi / 180.0, Eigen::Vector3d::UnitX()).matrix();
+      level *
+      Eigen::AngleAxisd(-pitch_deg * std::numbers::pi / 180.0, Eigen::Vector3d::UnitX()).matrix();
   v.camera_to_world(2, 3) = height;
   return v;
 }
@@ -34,7 +33,7 @@ Room TestRoom(uint64_t seed, bool home = false) {
 }
 
 double Bearing(const Eigen::Vector2d& p) { return std::atan2(p.y(), p.x()); }
-double Wrap(double a) { return std::remainder(a, 2.0 * kPi); }
+double Wrap(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
 
 void ExpectInViewAndRoom(const std::vector<BodyPose>& poses, const Room& room) {
   for (const BodyPose& p : poses) {
@@ -58,7 +57,8 @@ TEST(Motion, Sequence1TurnsClockwiseIn45DegreeStepsAt2_5m) {
       EXPECT_LT(std::abs(Bearing(poses[k].position)), 0.1);
       EXPECT_EQ(poses[k].stride, 0.0);
       if (k == 0) continue;
-      EXPECT_NEAR(Wrap(poses[k].heading_rad - poses[k - 1].heading_rad), -kPi / 4.0, 0.02);
+      EXPECT_NEAR(Wrap(poses[k].heading_rad - poses[k - 1].heading_rad), -std::numbers::pi / 4.0,
+                  0.02);
     }
   }
 }
@@ -133,8 +133,9 @@ TEST(Motion, Sequence2WalksAtWalkingSpeedWithGaitFollowingDistance) {
     const double step = (poses[k].position - poses[k - 1].position).norm();
     path += step;
     max_speed = std::max(max_speed, step / t.interval_s);
-    const double dphase = std::remainder(poses[k].gait_phase - poses[k - 1].gait_phase, 2.0 * kPi);
-    EXPECT_NEAR(dphase, step * kPi / 0.7, 1e-6);
+    const double dphase =
+        std::remainder(poses[k].gait_phase - poses[k - 1].gait_phase, 2.0 * std::numbers::pi);
+    EXPECT_NEAR(dphase, step * std::numbers::pi / 0.7, 1e-6);
     EXPECT_GE(poses[k].position.norm(), 0.95);
     EXPECT_LE(poses[k].position.norm(), 4.55);
   }

@@ -16,7 +16,6 @@ namespace {
 // 101 x 101, f = 100, principal point on the centre pixel; the camera frame is the world frame,
 // so the primitives below are placed in camera coordinates.
 const Intrinsics kK{101, 101, 100.0, 100.0, 50.0, 50.0};
-const CameraToWorld kIdentity = CameraToWorld::Identity();
 constexpr int kC = 50;
 
 Primitive Ellipsoid(const Eigen::Vector3d& centre, const Eigen::Vector3d& radii,
@@ -82,7 +81,7 @@ void ExpectFacesCamera(const IdealImage& im, int u, int v, const Eigen::Vector3d
 }
 
 TEST(RenderIdeal, SphereDepthSilhouetteAndNormal) {
-  const IdealImage im = RenderIdeal(kK, kIdentity, {Sphere({0, 0, 2}, 0.3)});
+  const IdealImage im = RenderIdeal(kK, CameraToWorld::Identity(), {Sphere({0, 0, 2}, 0.3)});
   EXPECT_NEAR(DepthAt(im, kC, kC), 1.7, 1e-5);
   const double r = 100.0 * 0.3 / std::sqrt(4.0 - 0.09);  // tangent rays: r / sqrt(D^2 - r^2)
   EXPECT_NEAR(HalfWidth(im, true), PixelHalfWidth(r), 1.0);
@@ -98,7 +97,8 @@ TEST(RenderIdeal, RotatedEllipsoid) {
   // Local x (radius 0.2) along camera y, local y (0.4) along camera -x, local z (0.1) along z.
   const Eigen::Matrix3d turn =
       Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const IdealImage im = RenderIdeal(kK, kIdentity, {Ellipsoid({0, 0, 2}, {0.2, 0.4, 0.1}, turn)});
+  const IdealImage im =
+      RenderIdeal(kK, CameraToWorld::Identity(), {Ellipsoid({0, 0, 2}, {0.2, 0.4, 0.1}, turn)});
   EXPECT_NEAR(DepthAt(im, kC, kC), 1.9, 1e-5);
   EXPECT_EQ(HalfWidth(im, true), PixelHalfWidth(100.0 * 0.4 / std::sqrt(4.0 - 0.01)));
   EXPECT_EQ(HalfWidth(im, false), PixelHalfWidth(100.0 * 0.2 / std::sqrt(4.0 - 0.01)));
@@ -111,7 +111,8 @@ TEST(RenderIdeal, RotatedEllipsoid) {
 
 TEST(RenderIdeal, AxisAlignedBox) {
   // x from -0.11 to 0.31 at z = 2.5: columns 50 + 40 x, 45.6 .. 62.4.
-  const IdealImage im = RenderIdeal(kK, kIdentity, {Box({0.1, 0, 3}, {0.21, 0.3, 0.5})});
+  const IdealImage im =
+      RenderIdeal(kK, CameraToWorld::Identity(), {Box({0.1, 0, 3}, {0.21, 0.3, 0.5})});
   EXPECT_NEAR(DepthAt(im, kC, kC), 2.5, 1e-5);
   EXPECT_TRUE(std::isnan(DepthAt(im, 45, kC)));
   EXPECT_FALSE(std::isnan(DepthAt(im, 46, kC)));
@@ -123,7 +124,8 @@ TEST(RenderIdeal, AxisAlignedBox) {
 TEST(RenderIdeal, BoxEdgeOnShowsTwoFaces) {
   const Eigen::Matrix3d turn =
       Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  const IdealImage im = RenderIdeal(kK, kIdentity, {Box({0, 0, 3}, {0.2, 0.2, 0.2}, turn)});
+  const IdealImage im =
+      RenderIdeal(kK, CameraToWorld::Identity(), {Box({0, 0, 3}, {0.2, 0.2, 0.2}, turn)});
   EXPECT_NEAR(DepthAt(im, kC, kC), 3.0 - 0.2 * std::sqrt(2.0), 1e-4);
   const double s = std::sqrt(0.5);
   ExpectFacesCamera(im, kC - 3, kC, {-s, 0, -s});
@@ -132,7 +134,8 @@ TEST(RenderIdeal, BoxEdgeOnShowsTwoFaces) {
 
 TEST(RenderIdeal, CapsuleSideOn) {
   const IdealImage im =
-      RenderIdeal(kK, kIdentity, {Limb(Shape::kRoundCone, {-0.3, 0, 2}, {0.3, 0, 2}, 0.11, 0.11)});
+      RenderIdeal(kK, CameraToWorld::Identity(),
+                  {Limb(Shape::kRoundCone, {-0.3, 0, 2}, {0.3, 0, 2}, 0.11, 0.11)});
   EXPECT_NEAR(DepthAt(im, kC, kC), 2.0 - 0.11, 1e-5);
   EXPECT_EQ(HalfWidth(im, false), PixelHalfWidth(100.0 * 0.11 / std::sqrt(4.0 - 0.0121)));
   ExpectFacesCamera(im, kC, kC, {0, 0, -1});
@@ -143,7 +146,8 @@ TEST(RenderIdeal, CapsuleSideOn) {
 
 TEST(RenderIdeal, RoundConeSideOnHitsTheTangentCone) {
   const IdealImage im =
-      RenderIdeal(kK, kIdentity, {Limb(Shape::kRoundCone, {-0.3, 0, 2}, {0.3, 0, 2}, 0.15, 0.05)});
+      RenderIdeal(kK, CameraToWorld::Identity(),
+                  {Limb(Shape::kRoundCone, {-0.3, 0, 2}, {0.3, 0, 2}, 0.15, 0.05)});
   // In the plane y = 0 the tangent line rho cos(a) + s sin(a) = r0, sin(a) = 0.1 / 0.6, at s = 0.3.
   const double sin_a = 0.1 / 0.6;
   const double rho = (0.15 - 0.3 * sin_a) / std::sqrt(1.0 - sin_a * sin_a);
@@ -159,15 +163,15 @@ TEST(RenderIdeal, RoundConeSideOnHitsTheTangentCone) {
 }
 
 TEST(RenderIdeal, RoundConeEndOnShowsTheNearSphere) {
-  const IdealImage im =
-      RenderIdeal(kK, kIdentity, {Limb(Shape::kRoundCone, {0, 0, 2}, {0, 0, 2.5}, 0.2, 0.1)});
+  const IdealImage im = RenderIdeal(kK, CameraToWorld::Identity(),
+                                    {Limb(Shape::kRoundCone, {0, 0, 2}, {0, 0, 2.5}, 0.2, 0.1)});
   EXPECT_NEAR(DepthAt(im, kC, kC), 1.8, 1e-5);
   EXPECT_EQ(HalfWidth(im, true), PixelHalfWidth(100.0 * 0.2 / std::sqrt(4.0 - 0.04)));
 }
 
 TEST(RenderIdeal, ConeEndOnShowsItsCap) {
-  const IdealImage im =
-      RenderIdeal(kK, kIdentity, {Limb(Shape::kCone, {0, 0, 2}, {0, 0, 2.6}, 0.205, 0.1)});
+  const IdealImage im = RenderIdeal(kK, CameraToWorld::Identity(),
+                                    {Limb(Shape::kCone, {0, 0, 2}, {0, 0, 2.6}, 0.205, 0.1)});
   EXPECT_NEAR(DepthAt(im, kC, kC), 2.0, 1e-5);
   EXPECT_EQ(HalfWidth(im, true), PixelHalfWidth(100.0 * 0.205 / 2.0));
   ExpectFacesCamera(im, kC, kC, {0, 0, -1});
@@ -175,8 +179,8 @@ TEST(RenderIdeal, ConeEndOnShowsItsCap) {
 
 TEST(RenderIdeal, ConeSideOn) {
   // Radius 0.1 at x = -0.3 growing to 0.2 at x = 0.3: 0.15 at the centre ray.
-  const IdealImage im =
-      RenderIdeal(kK, kIdentity, {Limb(Shape::kCone, {-0.3, 0, 2}, {0.3, 0, 2}, 0.1, 0.2)});
+  const IdealImage im = RenderIdeal(kK, CameraToWorld::Identity(),
+                                    {Limb(Shape::kCone, {-0.3, 0, 2}, {0.3, 0, 2}, 0.1, 0.2)});
   EXPECT_NEAR(DepthAt(im, kC, kC), 1.85, 1e-5);
   const double k = 0.1 / 0.6;
   const cv::Vec3f n = NormalAt(im, kC, kC);
@@ -190,20 +194,21 @@ TEST(RenderIdeal, ConeSideOn) {
 TEST(RenderIdeal, ClipPlaneShowsTheInnerSurface) {
   Primitive shell = Sphere({0, 0, 2}, 0.3);
   shell.clip = {0, 0, 1, -2};  // keeps z >= 2: the near half is cut away
-  const IdealImage open = RenderIdeal(kK, kIdentity, {shell});
+  const IdealImage open = RenderIdeal(kK, CameraToWorld::Identity(), {shell});
   EXPECT_NEAR(DepthAt(open, kC, kC), 2.3, 1e-5);
   ExpectFacesCamera(open, kC, kC, {0, 0, -1});  // the inside, facing the camera
   // With a head inside, the head is what shows through the opening.
-  const IdealImage head = RenderIdeal(kK, kIdentity, {shell, Sphere({0, 0, 2}, 0.2)});
+  const IdealImage head =
+      RenderIdeal(kK, CameraToWorld::Identity(), {shell, Sphere({0, 0, 2}, 0.2)});
   EXPECT_NEAR(DepthAt(head, kC, kC), 1.8, 1e-5);
   EXPECT_EQ(head.primitive.at<int32_t>(kC, kC), 1);
   // Cut away entirely: nothing.
   shell.clip = {0, 0, 1, -3};
-  const IdealImage none = RenderIdeal(kK, kIdentity, {shell});
+  const IdealImage none = RenderIdeal(kK, CameraToWorld::Identity(), {shell});
   EXPECT_TRUE(std::isnan(DepthAt(none, kC, kC)));
   // A clip plane keeping the near half changes nothing there.
   shell.clip = {0, 0, -1, 2};
-  EXPECT_NEAR(DepthAt(RenderIdeal(kK, kIdentity, {shell}), kC, kC), 1.7, 1e-5);
+  EXPECT_NEAR(DepthAt(RenderIdeal(kK, CameraToWorld::Identity(), {shell}), kC, kC), 1.7, 1e-5);
 }
 
 TEST(RenderIdeal, NearerPrimitiveWinsWhateverTheOrder) {
@@ -211,7 +216,7 @@ TEST(RenderIdeal, NearerPrimitiveWinsWhateverTheOrder) {
   near.instance = 3;
   const Primitive far = Box({0, 0, 4}, {1, 1, 0.1});
   for (const PrimitiveList& list : {PrimitiveList{near, far}, PrimitiveList{far, near}}) {
-    const IdealImage im = RenderIdeal(kK, kIdentity, list);
+    const IdealImage im = RenderIdeal(kK, CameraToWorld::Identity(), list);
     EXPECT_NEAR(DepthAt(im, kC, kC), 1.8, 1e-5);
     EXPECT_EQ(im.instance.at<uint16_t>(kC, kC), 3);
     EXPECT_EQ(list[static_cast<size_t>(im.primitive.at<int32_t>(kC, kC))].shape, Shape::kEllipsoid);
@@ -313,34 +318,34 @@ int64_t Visible(const IdealImage& im, uint16_t instance) {
 
 TEST(UnoccludedPixelCount, EqualsTheVisibleCountWhenNothingOccludes) {
   const PrimitiveList person = Person({0, 0, 2.5});
-  const IdealImage im = RenderIdeal(kK, kIdentity, person);
+  const IdealImage im = RenderIdeal(kK, CameraToWorld::Identity(), person);
   ASSERT_GT(Visible(im, 1), 300);
-  EXPECT_EQ(UnoccludedPixelCount(kK, kIdentity, person, 1), Visible(im, 1));
+  EXPECT_EQ(UnoccludedPixelCount(kK, CameraToWorld::Identity(), person, 1), Visible(im, 1));
   // An occluder and other people change the visible count, not the unoccluded one.
   PrimitiveList crowd = person;
   crowd.push_back(Box({0.2, 0, 2}, {0.1, 1, 0.1}));
   Primitive other = Sphere({-0.3, 0, 3}, 0.2);
   other.instance = 2;
   crowd.push_back(other);
-  const IdealImage occluded = RenderIdeal(kK, kIdentity, crowd);
+  const IdealImage occluded = RenderIdeal(kK, CameraToWorld::Identity(), crowd);
   EXPECT_LT(Visible(occluded, 1), Visible(im, 1));
-  EXPECT_EQ(UnoccludedPixelCount(kK, kIdentity, crowd, 1), Visible(im, 1));
-  EXPECT_EQ(UnoccludedPixelCount(kK, kIdentity, crowd, 7), 0);
+  EXPECT_EQ(UnoccludedPixelCount(kK, CameraToWorld::Identity(), crowd, 1), Visible(im, 1));
+  EXPECT_EQ(UnoccludedPixelCount(kK, CameraToWorld::Identity(), crowd, 7), 0);
 }
 
 TEST(UnoccludedPixelCount, CountsWhatTheBorderCuts) {
-  const int64_t whole = UnoccludedPixelCount(kK, kIdentity, Person({0, 0, 2.5}), 1);
+  const int64_t whole = UnoccludedPixelCount(kK, CameraToWorld::Identity(), Person({0, 0, 2.5}), 1);
   const PrimitiveList cut = Person({1.25, 0, 2.5});  // half beyond the right border
-  const IdealImage im = RenderIdeal(kK, kIdentity, cut);
-  const int64_t unoccluded = UnoccludedPixelCount(kK, kIdentity, cut, 1);
+  const IdealImage im = RenderIdeal(kK, CameraToWorld::Identity(), cut);
+  const int64_t unoccluded = UnoccludedPixelCount(kK, CameraToWorld::Identity(), cut, 1);
   EXPECT_GT(unoccluded, Visible(im, 1) * 3 / 2);
   // The margin adds lround(0.5 * 101) = 51 pixels beyond each border: the same rays as an image
   // that wide.
   const Intrinsics wide{203, 203, 100.0, 100.0, 101.0, 101.0};
-  EXPECT_EQ(unoccluded, Visible(RenderIdeal(wide, kIdentity, cut), 1));
+  EXPECT_EQ(unoccluded, Visible(RenderIdeal(wide, CameraToWorld::Identity(), cut), 1));
   EXPECT_GT(unoccluded, whole / 2);
   // Without a margin only the image counts.
-  EXPECT_EQ(UnoccludedPixelCount(kK, kIdentity, cut, 1, 0.0), Visible(im, 1));
+  EXPECT_EQ(UnoccludedPixelCount(kK, CameraToWorld::Identity(), cut, 1, 0.0), Visible(im, 1));
 }
 
 TEST(MountPose, LevelCameraLooksAlongWorldX) {

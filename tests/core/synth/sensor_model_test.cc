@@ -13,8 +13,6 @@
 namespace tessera::synth {
 namespace {
 
-const CameraToWorld kIdentity = CameraToWorld::Identity();
-
 // In order, on this thread (cv::Mat::forEach runs in parallel).
 template <typename T, typename F>
 void ForEach(const cv::Mat& m, F f) {
@@ -48,7 +46,8 @@ struct Shot {
 };
 
 Shot Take(const PrimitiveList& scene, const SensorSpec& sensor = KinectV2(),
-          const CameraToWorld& pose = kIdentity, const Lighting& lighting = {}, uint64_t seed = 1) {
+          const CameraToWorld& pose = CameraToWorld::Identity(), const Lighting& lighting = {},
+          uint64_t seed = 1) {
   Shot s;
   s.ideal = RenderIdeal(sensor.intrinsics, pose, scene);
   Rng rng(seed);
@@ -256,10 +255,11 @@ TEST(SensorModel, GainAndWhiteBalanceScaleTheColour) {
   const cv::Vec3d base = MeanLinear(Take(wall, sensor).frame.rgb);
   Lighting dim;
   dim.gain = 0.5;
-  const cv::Vec3d half = MeanLinear(Take(wall, sensor, kIdentity, dim).frame.rgb);
+  const cv::Vec3d half = MeanLinear(Take(wall, sensor, CameraToWorld::Identity(), dim).frame.rgb);
   Lighting warm;
   warm.white_balance = {1.2, 1.0, 0.8};
-  const cv::Vec3d balanced = MeanLinear(Take(wall, sensor, kIdentity, warm).frame.rgb);
+  const cv::Vec3d balanced =
+      MeanLinear(Take(wall, sensor, CameraToWorld::Identity(), warm).frame.rgb);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(half[c] / base[c], 0.5, 0.03) << c;
   EXPECT_NEAR(balanced[0] / base[0], 1.2, 0.03);
   EXPECT_NEAR(balanced[1] / base[1], 1.0, 0.01);
@@ -291,9 +291,9 @@ TEST(SensorModel, DeterministicForTheSeed) {
   Material textured = Matte();
   textured.texture = 0.5f;
   const PrimitiveList scene{Panel(1.5, Matte(0.05f), -0.3, 0.3, -0.3, 0.3), Panel(3.0, textured)};
-  const Shot a = Take(scene, KinectV2(), kIdentity, {}, 5);
-  const Shot b = Take(scene, KinectV2(), kIdentity, {}, 5);
-  const Shot c = Take(scene, KinectV2(), kIdentity, {}, 6);
+  const Shot a = Take(scene, KinectV2(), CameraToWorld::Identity(), {}, 5);
+  const Shot b = Take(scene, KinectV2(), CameraToWorld::Identity(), {}, 5);
+  const Shot c = Take(scene, KinectV2(), CameraToWorld::Identity(), {}, 6);
   EXPECT_TRUE(SameBytes(a.frame.depth, b.frame.depth));
   EXPECT_TRUE(SameBytes(a.frame.rgb, b.frame.rgb));
   EXPECT_FALSE(SameBytes(a.frame.depth, c.frame.depth));

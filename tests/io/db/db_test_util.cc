@@ -63,6 +63,12 @@ RecordingIndex MakeIndex(const std::filesystem::path& root, const std::string& d
   return index;
 }
 
+int64_t CountRows(sqlite3* db, const std::string& sql) {
+  sqlite::Statement count(db, sql);
+  count.Step();
+  return count.Int(0);
+}
+
 void WriteFrameFiles(const RecordingIndex& index, const std::filesystem::path& root) {
   for (const FrameEntry& entry : index.frames) {
     for (const auto* file : {&entry.rgb, &entry.depth, &entry.mask, &entry.cloud}) {

@@ -1,5 +1,8 @@
 #pragma once
 
+#include <sqlite3.h>
+
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -18,6 +21,9 @@ void RunSql(const std::filesystem::path& path, const std::string& sql);
 // is seen in every frame, with a box, a world centroid and head, and one hand.
 RecordingIndex MakeIndex(const std::filesystem::path& root, const std::string& dataset, long frames,
                          const std::vector<std::string>& persons);
+
+// The first column of the first row `sql` gives (a count).
+int64_t CountRows(sqlite3* db, const std::string& sql);
 
 // Creates the files MakeIndex's frames name (empty files are enough for relink).
 void WriteFrameFiles(const RecordingIndex& index, const std::filesystem::path& root);

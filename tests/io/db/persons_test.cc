@@ -13,12 +13,6 @@ namespace {
 
 using testing::TempDir;
 
-int64_t Count(sqlite3* db, const std::string& sql) {
-  sqlite::Statement count(db, sql);
-  count.Step();
-  return count.Int(0);
-}
-
 const PersonStats* Find(const std::vector<PersonStats>& persons, const std::string& code) {
   for (const auto& p : persons) {
     if (p.person.code == code) return &p;
@@ -181,11 +175,14 @@ TEST_F(Persons, MergeMovesEverythingAndCollapsesIdenticalRows) {
   EXPECT_EQ(history.back().attribute, "jacket");
   EXPECT_FALSE(history.back().old_value);
   // Labels: identical gender reference labels collapse, the jacket one moves.
-  EXPECT_EQ(Count(db.handle(), "SELECT count(*) FROM reference_labels"), 2);
-  EXPECT_EQ(Count(db.handle(), "SELECT count(*) FROM reference_labels WHERE person_id = 1"), 2);
-  EXPECT_EQ(Count(db.handle(), "SELECT count(*) FROM ground_truth_attributes"), 1);
-  EXPECT_EQ(Count(db.handle(), "SELECT count(*) FROM adjudications WHERE person_id = 1"), 1);
-  EXPECT_EQ(Count(db.handle(), "SELECT person_id FROM predictions"), 1);
+  EXPECT_EQ(testing::CountRows(db.handle(), "SELECT count(*) FROM reference_labels"), 2);
+  EXPECT_EQ(
+      testing::CountRows(db.handle(), "SELECT count(*) FROM reference_labels WHERE person_id = 1"),
+      2);
+  EXPECT_EQ(testing::CountRows(db.handle(), "SELECT count(*) FROM ground_truth_attributes"), 1);
+  EXPECT_EQ(
+      testing::CountRows(db.handle(), "SELECT count(*) FROM adjudications WHERE person_id = 1"), 1);
+  EXPECT_EQ(testing::CountRows(db.handle(), "SELECT person_id FROM predictions"), 1);
   // p2 was its own subject: the subject went with it.
   EXPECT_EQ(db.Summary().subjects, 2);
 }
@@ -247,8 +244,9 @@ TEST_F(Persons, SetSubjectCreatesAndRemovesSubjects) {
     EXPECT_EQ(persons[1].subject, "human_7");
     EXPECT_EQ(persons[2].subject, "human_7");
     EXPECT_EQ(db.Summary().subjects, 2);  // p3's own subject is gone
-    EXPECT_EQ(Count(db.handle(),
-                    "SELECT count(*) FROM subjects WHERE code = 'human_7' AND dataset = 'lab'"),
+    EXPECT_EQ(testing::CountRows(
+                  db.handle(),
+                  "SELECT count(*) FROM subjects WHERE code = 'human_7' AND dataset = 'lab'"),
               1);
   }
   ExpectRefusedUnchanged([](ProjectDatabase& d) { d.SetSubject("ghost", "s"); },

@@ -23,12 +23,6 @@ VoteEdit Edit(const std::string& annotator, const std::string& person, const std
   return {annotator, person, attribute, value, line};
 }
 
-int64_t Count(sqlite3* db, const std::string& sql) {
-  sqlite::Statement count(db, sql);
-  count.Step();
-  return count.Int(0);
-}
-
 class VoteImport : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -197,10 +191,10 @@ TEST_F(VoteImport, TwoWritersAtOnceLoseNoVoteAndNoHistory) {
   }
   EXPECT_EQ(db.VoteHistory("p1").size() + db.VoteHistory("p2").size(), 2 * changes);
   for (const std::string annotator : {"writer_0", "writer_1"}) {
-    EXPECT_EQ(Count(db.handle(),
-                    "SELECT count(*) FROM vote_history h JOIN annotators a ON "
-                    "a.id = h.annotator_id WHERE a.name = '" +
-                        annotator + "'"),
+    EXPECT_EQ(testing::CountRows(db.handle(),
+                                 "SELECT count(*) FROM vote_history h JOIN annotators a ON "
+                                 "a.id = h.annotator_id WHERE a.name = '" +
+                                     annotator + "'"),
               static_cast<int64_t>(changes));
   }
   // The two writers must really have taken turns, or the test proves nothing.

@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 using testing::TempDir;
 using testing::WriteText;
 
-const Intrinsics kCamera{32, 24, 30.0, 30.0, 16.0, 12.0};
+const Intrinsics kGrabberCamera{32, 24, 30.0, 30.0, 16.0, 12.0};
 
 const char* const kXml =
     "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n<rgb>\n\t<focal_length_x>99</focal_length_x>\n"
@@ -33,7 +33,7 @@ void WriteTiffPair(const fs::path& folder, const std::string& stamp) {
 }
 
 void WriteCloud(const fs::path& folder, const std::string& stamp) {
-  WritePcd(folder / ("frame_" + stamp + ".pcd"), testing::SyntheticFrame(kCamera),
+  WritePcd(folder / ("frame_" + stamp + ".pcd"), testing::SyntheticFrame(kGrabberCamera),
            PcdEncoding::kBinaryCompressed);
 }
 

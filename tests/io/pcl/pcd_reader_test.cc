@@ -12,11 +12,11 @@ namespace {
 using testing::TempDir;
 using testing::WriteText;
 
-const Intrinsics kCamera{32, 24, 30.0, 31.0, 15.25, 11.5};
+const Intrinsics kPcdCamera{32, 24, 30.0, 31.0, 15.25, 11.5};
 
 TEST(IndexPcd, SingleOrganizedFileEstimatesItsIntrinsics) {
   TempDir dir;
-  WritePcd(dir / "scan.pcd", testing::SyntheticFrame(kCamera), PcdEncoding::kBinary);
+  WritePcd(dir / "scan.pcd", testing::SyntheticFrame(kPcdCamera), PcdEncoding::kBinary);
   const RecordingIndex index = IndexPcd(dir / "scan.pcd", {});
   EXPECT_EQ(index.format, RecordingFormat::kPcd);
   EXPECT_EQ(index.root, dir.path());
@@ -28,10 +28,10 @@ TEST(IndexPcd, SingleOrganizedFileEstimatesItsIntrinsics) {
   ASSERT_TRUE(index.intrinsics.has_value());
   EXPECT_EQ(index.intrinsics->width, 32);
   EXPECT_EQ(index.intrinsics->height, 24);
-  EXPECT_NEAR(index.intrinsics->fx, kCamera.fx, 1e-3);
-  EXPECT_NEAR(index.intrinsics->fy, kCamera.fy, 1e-3);
-  EXPECT_NEAR(index.intrinsics->cx, kCamera.cx, 1e-3);
-  EXPECT_NEAR(index.intrinsics->cy, kCamera.cy, 1e-3);
+  EXPECT_NEAR(index.intrinsics->fx, kPcdCamera.fx, 1e-3);
+  EXPECT_NEAR(index.intrinsics->fy, kPcdCamera.fy, 1e-3);
+  EXPECT_NEAR(index.intrinsics->cx, kPcdCamera.cx, 1e-3);
+  EXPECT_NEAR(index.intrinsics->cy, kPcdCamera.cy, 1e-3);
   EXPECT_TRUE(index.warnings.empty());
 }
 
@@ -39,7 +39,7 @@ TEST(IndexPcd, FolderIsOneFramePerFileInNameOrderWithTheSiblingXml) {
   TempDir dir;
   for (const char* name : {"frame_20121214T142255.900000", "frame_20121214T142255.814212",
                            "frame_20121214T142256.000001"}) {
-    WritePcd(dir / (std::string(name) + ".pcd"), testing::SyntheticFrame(kCamera),
+    WritePcd(dir / (std::string(name) + ".pcd"), testing::SyntheticFrame(kPcdCamera),
              PcdEncoding::kBinaryCompressed);
   }
   WriteText(dir / "frame_20121214T142255.814212.xml",
@@ -61,7 +61,7 @@ TEST(IndexPcd, FolderIsOneFramePerFileInNameOrderWithTheSiblingXml) {
 
 TEST(IndexPcd, OptionIntrinsicsOverrideTheFile) {
   TempDir dir;
-  WritePcd(dir / "scan.pcd", testing::SyntheticFrame(kCamera), PcdEncoding::kAscii);
+  WritePcd(dir / "scan.pcd", testing::SyntheticFrame(kPcdCamera), PcdEncoding::kAscii);
   ReaderOptions options;
   options.intrinsics = Intrinsics{0, 0, 100.0, 100.0, 10.0, 10.0};
   const RecordingIndex index = IndexPcd(dir / "scan.pcd", options);
@@ -99,7 +99,7 @@ TEST(IndexPcd, UnorganizedCloudsAreCrops) {
 
 TEST(IndexPcd, MixedFolderIsRefused) {
   TempDir dir;
-  WritePcd(dir / "a.pcd", testing::SyntheticFrame(kCamera), PcdEncoding::kBinary);
+  WritePcd(dir / "a.pcd", testing::SyntheticFrame(kPcdCamera), PcdEncoding::kBinary);
   WritePcd(dir / "b.pcd", testing::SyntheticCrop(), PcdEncoding::kBinary);
   EXPECT_THROW(IndexPcd(dir.path(), {}), InputError);
 }
