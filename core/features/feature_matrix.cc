@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <numeric>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -172,19 +173,53 @@ void LocatePoints(const PointCloud& cloud, const Layout& layout, AxisCellsOfPoin
   }
 }
 
-// The finite points' indices in ascending order of each coordinate.
+// The key of coordinate `a` of point i: the float's bits turned into an unsigned key of the same
+// order, then the index.
+uint64_t CoordinateKey(const float* xyz, size_t i, size_t a) {
+  uint32_t bits;
+  std::memcpy(&bits, &xyz[3 * i + a], sizeof bits);
+  bits = (bits & 0x80000000u) != 0 ? ~bits : bits | 0x80000000u;
+  return uint64_t{bits} << 32 | i;
+}
+
+bool IsFinitePoint(const float* p) {
+  return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
+}
+
+// Into `out`, the finite points of `cloud` from the lowest to the highest. Every feature is made
+// of integer sums and order statistics, the same in any order of the points; in this one the
+// points of a voxel lie close together in memory, and a tessellation's voxels, taken layer by
+// layer from the floor up, read one stretch of the points after another instead of all of them
+// at random (docs/PERFORMANCE.md).
+void FinitePointsByHeight(const PointCloud& cloud, std::vector<uint64_t>& keys, PointCloud& out) {
+  keys.clear();
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    if (IsFinitePoint(&cloud.xyz[3 * i])) keys.push_back(CoordinateKey(cloud.xyz.data(), i, 2));
+  }
+  std::sort(keys.begin(), keys.end());
+  out.xyz.resize(3 * keys.size());
+  out.rgb.resize(cloud.HasColour() ? 3 * keys.size() : 0);
+  for (size_t k = 0; k < keys.size(); ++k) {
+    const auto i = static_cast<uint32_t>(keys[k]);
+    for (size_t a = 0; a < 3; ++a) {
+      out.xyz[3 * k + a] = cloud.xyz[3 * size_t{i} + a];
+      if (cloud.HasColour()) out.rgb[3 * k + a] = cloud.rgb[3 * size_t{i} + a];
+    }
+  }
+  out.width = static_cast<int>(keys.size());
+  out.height = 1;
+}
+
+// The points' indices in ascending order of each coordinate, for a cloud of finite points in
+// ascending order of z (FinitePointsByHeight).
 void SortByCoordinates(const PointCloud& cloud, std::vector<uint64_t>& keys,
                        std::array<std::vector<uint32_t>, 3>& sorted) {
-  for (size_t a = 0; a < 3; ++a) {
+  sorted[2].resize(cloud.size());
+  std::iota(sorted[2].begin(), sorted[2].end(), 0u);
+  for (size_t a = 0; a < 2; ++a) {
     keys.clear();
     for (size_t i = 0; i < cloud.size(); ++i) {
-      const float* p = &cloud.xyz[3 * i];
-      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) continue;
-      // The float's bits turned into an unsigned key of the same order, then the index.
-      uint32_t bits;
-      std::memcpy(&bits, &p[a], sizeof bits);
-      bits = (bits & 0x80000000u) != 0 ? ~bits : bits | 0x80000000u;
-      keys.push_back(uint64_t{bits} << 32 | i);
+      if (IsFinitePoint(&cloud.xyz[3 * i])) keys.push_back(CoordinateKey(cloud.xyz.data(), i, a));
     }
     std::sort(keys.begin(), keys.end());
     sorted[a].clear();
@@ -236,23 +271,37 @@ struct Groups {
     }
     for (size_t v = 0; v < voxels; ++v) start[v + 1] += start[v];
     order.resize(start[voxels]);
-    Scatter([&](size_t at, uint32_t i) { order[at] = i; }, nullptr);
-    for (size_t a = 0; a < 3; ++a) {
-      sorted[a].resize(start[voxels]);
-      Scatter([&](size_t at, uint32_t i) { sorted[a][at] = cloud.xyz[3 * size_t{i} + a]; },
-              &index.sorted[a]);
+    std::vector<uint32_t>& next = next_[0];
+    next.assign(start.begin(), start.end() - 1);
+    for (size_t i = 0; i < cloud.size(); ++i) {
+      if (voxel_of[i] != kNoVoxel) order[next[voxel_of[i]]++] = static_cast<uint32_t>(i);
     }
+    ScatterSorted(cloud, index);
   }
 
-  // Puts the points, in the order of `points` (all when null), at their voxel's next place.
-  template <typename Put>
-  void Scatter(Put put, const std::vector<uint32_t>* points) {
-    next_.assign(start.begin(), start.end() - 1);
-    const size_t n = points != nullptr ? points->size() : voxel_of.size();
+  // Each axis' coordinates, in ascending order, at their voxels' next places. The three axes go
+  // in one pass: a point's voxel is mostly the one the point before went to, so each axis'
+  // placing waits for its last, and three such chains side by side overlap.
+  void ScatterSorted(const PointCloud& cloud, const CloudIndex& index) {
+    std::array<uint32_t*, 3> next;
+    std::array<float*, 3> out;
+    std::array<const uint32_t*, 3> in;
+    for (size_t a = 0; a < 3; ++a) {
+      next_[a].assign(start.begin(), start.end() - 1);
+      sorted[a].resize(order.size());
+      next[a] = next_[a].data();
+      out[a] = sorted[a].data();
+      in[a] = index.sorted[a].data();
+    }
+    const uint32_t* voxel = voxel_of.data();
+    const float* xyz = cloud.xyz.data();
+    const size_t n = index.sorted[0].size();  // the finite points, on every axis
     for (size_t k = 0; k < n; ++k) {
-      const uint32_t i = points != nullptr ? (*points)[k] : static_cast<uint32_t>(k);
-      const uint32_t v = voxel_of[i];
-      if (v != kNoVoxel) put(next_[v]++, i);
+      for (size_t a = 0; a < 3; ++a) {
+        const uint32_t i = in[a][k];
+        const uint32_t v = voxel[i];
+        if (v != kNoVoxel) out[a][next[a][v]++] = xyz[3 * size_t{i} + a];
+      }
     }
   }
 
@@ -267,7 +316,7 @@ struct Groups {
   }
 
  private:
-  std::vector<uint32_t> next_;
+  std::array<std::vector<uint32_t>, 3> next_;  // each axis' next place per voxel
 };
 
 struct RowWriter {
@@ -289,6 +338,7 @@ struct RowWriter {
 // The buffers of one thread's rows: a row of 10,000 points touches some MB, which would otherwise
 // be fresh pages for every cloud.
 struct Workspace {
+  PointCloud by_height;
   CloudIndex index;
   Groups groups;
   detail::VoxelScratch scratch;
@@ -325,9 +375,11 @@ void ComputeFeatureRow(const PointCloud& cloud_in_box, const TessellationSet& se
   std::fill(row.begin(), row.end(), std::numeric_limits<float>::quiet_NaN());
   const Layout layout = LayoutOf(set);
   thread_local Workspace work;
+  FinitePointsByHeight(cloud_in_box, work.index.keys, work.by_height);
+  const PointCloud& cloud = work.by_height;
   const CloudIndex& index = work.index;
-  work.index.Build(cloud_in_box, layout);
-  RowWriter writer{cloud_in_box, index, row, work.scratch};
+  work.index.Build(cloud, layout);
+  RowWriter writer{cloud, index, row, work.scratch};
   Groups& groups = work.groups;
   for (size_t k = 0; k < set.tessellations.size(); ++k) {
     const Tessellation& t = set.tessellations[k];
@@ -336,7 +388,7 @@ void ComputeFeatureRow(const PointCloud& cloud_in_box, const TessellationSet& se
       WriteScanned(set, t, writer);
       continue;
     }
-    groups.Build(cloud_in_box, index, *grid, t.voxel_count);
+    groups.Build(cloud, index, *grid, t.voxel_count);
     for (size_t v = 0; v < t.voxel_count; ++v) {
       const size_t voxel = t.first_voxel + v;
       writer.Write(voxel, set.voxels[voxel], groups.Of(v, index));

@@ -97,26 +97,33 @@ struct VoxelMoments {
   // Adds the points `d`, each coordinate at most `bound` from the origin (bound < 2^30), in 64-bit
   // sums held in registers over chunks short enough that none can overflow.
   void AddPoints(std::span<const GridPoint> d, int64_t bound);
-  // Adds the colour codes code_of(0 ... count - 1), in the same way.
+  // Adds the colour codes code_of(0 ... count - 1), in the same way: three channels at a time,
+  // each in a named local, which GCC keeps in a register (an array of three it kept in memory,
+  // and the sums were a fifth of a feature row; docs/PERFORMANCE.md).
   template <typename CodeOf>
   void AddColours(size_t count, CodeOf code_of) {
     constexpr size_t kChunk =
         std::numeric_limits<int64_t>::max() / (kLargestColourCode * kLargestColourCode);
-    for (size_t first = 0; first < kChannels; first += 3) {  // three channels at a time
+    for (size_t first = 0; first < kChannels; first += 3) {
       for (size_t begin = 0; begin < count; begin += kChunk) {
         const size_t end = std::min(count, begin + kChunk);
-        int64_t s[3] = {0, 0, 0}, q[3] = {0, 0, 0};
+        int64_t s0 = 0, s1 = 0, s2 = 0, q0 = 0, q1 = 0, q2 = 0;
         for (size_t k = begin; k < end; ++k) {
           const ColourCode& c = code_of(k);
-          for (size_t j = 0; j < 3; ++j) {
-            s[j] += c[first + j];
-            q[j] += int64_t{c[first + j]} * c[first + j];
-          }
+          const int64_t a = c[first], b = c[first + 1], d = c[first + 2];
+          s0 += a;
+          s1 += b;
+          s2 += d;
+          q0 += a * a;
+          q1 += b * b;
+          q2 += d * d;
         }
-        for (size_t j = 0; j < 3; ++j) {
-          colour[first + j] += s[j];
-          colour_sq[first + j] += q[j];
-        }
+        colour[first] += s0;
+        colour[first + 1] += s1;
+        colour[first + 2] += s2;
+        colour_sq[first] += q0;
+        colour_sq[first + 1] += q1;
+        colour_sq[first + 2] += q2;
       }
     }
   }

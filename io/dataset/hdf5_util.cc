@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 
 #include "core/util/error.h"
@@ -148,11 +149,44 @@ Group OpenGroup(hid_t parent, const std::string& name, const std::filesystem::pa
   return Group(Check(H5Gopen2(parent, name.c_str(), H5P_DEFAULT), path, "cannot open " + name));
 }
 
+namespace {
+
+// A byte count for a message, whole, however large.
+std::string Bytes(long double bytes) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.0Lf", bytes);
+  return text;
+}
+
+// Contiguous and compact data are stored as they are: the layout message's size must hold every
+// element. libhdf5 1.10 trusts it and copies the elements out of a buffer of that size, past its
+// end (a heap over-read under AddressSanitizer; found by the dataset fuzz target). Unallocated
+// storage (size 0) reads as the fill value.
+void CheckUncompressedStorage(hid_t dataset, const std::filesystem::path& path,
+                              const std::string& name) {
+  const hsize_t storage = H5Dget_storage_size(dataset);
+  if (storage == 0) return;
+  const Plist create(Check(H5Dget_create_plist(dataset), path, "cannot read " + name));
+  const H5D_layout_t layout = H5Pget_layout(create.get());
+  if (layout != H5D_CONTIGUOUS && layout != H5D_COMPACT) return;
+  const Datatype file_type(Check(H5Dget_type(dataset), path, "cannot read " + name));
+  long double needed = static_cast<long double>(H5Tget_size(file_type.get()));
+  for (const hsize_t d : Dimensions(dataset, path)) needed *= static_cast<long double>(d);
+  if (static_cast<long double>(storage) < needed) {
+    throw InputError(path, "malformed dataset file: " + name + " stores " +
+                               std::to_string(storage) + " bytes for elements of " + Bytes(needed));
+  }
+}
+
+}  // namespace
+
 Dataset OpenDataset(hid_t parent, const std::string& name, const std::filesystem::path& path,
                     hid_t dapl) {
   if (!Exists(parent, name)) throw InputError(path, "malformed dataset file: no dataset " + name);
   CheckChunkDimensions(parent, name, path);
-  return Dataset(Check(H5Dopen2(parent, name.c_str(), dapl), path, "cannot open " + name));
+  Dataset dataset(Check(H5Dopen2(parent, name.c_str(), dapl), path, "cannot open " + name));
+  CheckUncompressedStorage(dataset.get(), path, name);
+  return dataset;
 }
 
 bool Exists(hid_t parent, const std::string& name) {
@@ -347,9 +381,8 @@ void CheckClaimedSize(hid_t dataset, size_t element_bytes, const std::filesystem
   CheckStatus(H5Fget_filesize(file.get(), &file_bytes), path, "cannot read " + name);
   const auto stored = static_cast<long double>(std::min(H5Dget_storage_size(dataset), file_bytes));
   if (claimed > kDeflateMaxRatio * stored + kSlack) {
-    throw InputError(path, "malformed dataset file: " + name + " claims " +
-                               std::to_string(static_cast<double>(claimed)) + " bytes but stores " +
-                               std::to_string(static_cast<double>(stored)));
+    throw InputError(path, "malformed dataset file: " + name + " claims " + Bytes(claimed) +
+                               " bytes but stores " + Bytes(stored));
   }
 }
 

@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <set>
@@ -204,6 +206,27 @@ TEST(FeatureRow, AnEmptyCloudHasEveryFeatureMissing) {
   std::vector<float> row(FeatureColumnCount(set), 1.0f);
   ComputeFeatureRow(PointCloud{}, set, row);
   for (const float v : row) ASSERT_TRUE(std::isnan(v));
+}
+
+// The row is made in an order of its own (FinitePointsByHeight): the cloud's must not matter, bit
+// for bit.
+TEST(FeatureRow, TheOrderOfThePointsChangesNoBit) {
+  const TessellationSet set = GenerateTessellations();
+  const PointCloud cloud = RandomCloud(set, 3000, 11, true, true);
+  std::vector<uint32_t> order(cloud.size());
+  for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::shuffle(order.begin(), order.end(), std::mt19937(5));
+  PointCloud shuffled = cloud;
+  for (size_t k = 0; k < order.size(); ++k) {
+    for (size_t a = 0; a < 3; ++a) {
+      shuffled.xyz[3 * k + a] = cloud.xyz[3 * size_t{order[k]} + a];
+      shuffled.rgb[3 * k + a] = cloud.rgb[3 * size_t{order[k]} + a];
+    }
+  }
+  std::vector<float> a(FeatureColumnCount(set)), b(FeatureColumnCount(set));
+  ComputeFeatureRow(cloud, set, a);
+  ComputeFeatureRow(shuffled, set, b);
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)), 0);
 }
 
 TEST(FeatureRow, ColumnsAreVoxelMajor) {

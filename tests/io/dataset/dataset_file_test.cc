@@ -516,11 +516,25 @@ TEST(DatasetFileTest, AChunkLayoutOfAnotherRankIsOneLine) {
 
 // Found by the dataset fuzz target: a label dataset whose element type claims 4 GB. libhdf5 read
 // it through a conversion buffer of that size, touched: 4 GB resident and 10 s for a 96 kB file.
+// Its contiguous storage holds 12 bytes, which the open now refuses before the claimed size is
+// even looked at (ContiguousStorageSmallerThanItsElementsIsOneLine).
 TEST(DatasetFileTest, AnElementTypeClaimingGigabytesIsOneLine) {
   const fs::path path =
       testing::SourcePath("tests/fuzz/regressions/dataset/label_element_of_4_gigabytes.h5");
   const std::string error = ErrorOf([&] { DatasetReader::Open(path); }, path);
-  EXPECT_NE(error.find("claims"), std::string::npos) << error;
+  EXPECT_NE(error.find("jacket stores 12 bytes for elements of 25769410572"), std::string::npos)
+      << error;
+  EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0);
+}
+
+// Found by a 300 s run of the dataset fuzz target: the person codes' contiguous layout stores 2
+// bytes for 60 bytes of strings. libhdf5 copied the 60 out of its 2-byte buffer (a heap over-read
+// under AddressSanitizer, garbage in the release build); the file is now refused at the open.
+TEST(DatasetFileTest, ContiguousStorageSmallerThanItsElementsIsOneLine) {
+  const fs::path path = testing::SourcePath(
+      "tests/fuzz/regressions/dataset/string_dataset_storing_2_bytes_for_60.h5");
+  const std::string error = ErrorOf([&] { DatasetReader::Open(path); }, path);
+  EXPECT_NE(error.find("person stores 2 bytes for elements of 60"), std::string::npos) << error;
   EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0);
 }
 
