@@ -17,8 +17,8 @@ option(TESSERA_FUZZ "Build the libFuzzer targets of tests/fuzz (clang-16, the sa
 
 # The build's time is mostly the same headers (PCL, Eigen, CLI11, nlohmann-json, gtest) parsed and
 # their inline code emitted again for every source file, and the linking of ~40 executables with
-# debug info: batches of sources compiled together and the mold linker cut a clean build to about a
-# third (docs/design.md, Build). -DCMAKE_UNITY_BUILD=OFF builds file by file.
+# debug info: batches of sources compiled together and the mold linker halve a clean build
+# (docs/design.md, Build pitfalls). -DCMAKE_UNITY_BUILD=OFF builds file by file.
 if(NOT DEFINED CMAKE_UNITY_BUILD)
   set(CMAKE_UNITY_BUILD ON)
 endif()

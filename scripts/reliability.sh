@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The full reliability budgets behind the figures of docs/RELIABILITY.md: 30 kill trials per job,
 # the full-disk and read-only checks, and every fuzz target for FUZZ_SECONDS (default 300).
-# CI runs the same harnesses with small budgets (tests/reliability/, the fuzz_replay tests).
+# CI (scripts/test.sh) runs the same harnesses with small budgets: tests/reliability/, the
+# fuzz_replay tests, and every fuzz target for 5 s.
 # Usage: scripts/reliability.sh [TRIALS] [FUZZ_SECONDS]   (as root: the full-disk check mounts a tmpfs)
 set -euo pipefail
 cd "$(dirname "$0")/.."

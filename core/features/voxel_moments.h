@@ -98,8 +98,8 @@ struct VoxelMoments {
   // sums held in registers over chunks short enough that none can overflow.
   void AddPoints(std::span<const GridPoint> d, int64_t bound);
   // Adds the colour codes code_of(0 ... count - 1), in the same way: three channels at a time,
-  // each in a named local, which GCC keeps in a register (an array of three it kept in memory,
-  // and the sums were a fifth of a feature row; docs/PERFORMANCE.md).
+  // each in a named local, which GCC keeps in a register (an array of three it added to in
+  // memory; docs/PERFORMANCE.md, Feature rows).
   template <typename CodeOf>
   void AddColours(size_t count, CodeOf code_of) {
     constexpr size_t kChunk =

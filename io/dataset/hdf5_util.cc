@@ -223,6 +223,16 @@ hsize_t AttributeElements(hid_t attribute, const std::filesystem::path& path,
   return static_cast<hsize_t>(count);
 }
 
+// The length of a fixed-length string type. A type of length 0 is refused: the buffer would hold
+// no byte per cell while libhdf5 writes one (a heap overflow; found by the dataset fuzz target).
+size_t FixedStringLength(hid_t type, const std::filesystem::path& path, const std::string& what) {
+  const size_t length = H5Tget_size(type);
+  if (length == 0) {
+    throw InputError(path, "malformed dataset file: " + what + " has strings of length 0");
+  }
+  return length;
+}
+
 std::vector<std::string> ReadStringCells(hid_t attribute, const std::filesystem::path& path,
                                          const std::string& name) {
   const Datatype type(Check(H5Aget_type(attribute), path, "cannot read attribute " + name));
@@ -230,7 +240,7 @@ std::vector<std::string> ReadStringCells(hid_t attribute, const std::filesystem:
     throw InputError(path,
                      "malformed dataset file: attribute " + name + " is not a fixed-length string");
   }
-  const size_t length = H5Tget_size(type.get());
+  const size_t length = FixedStringLength(type.get(), path, "attribute " + name);
   const hsize_t count = AttributeElements(attribute, path, name);
   const Datatype mem = FixedString(length, path);
   std::vector<char> cells(static_cast<size_t>(count) * length + 1, '\0');
@@ -431,7 +441,7 @@ std::vector<std::string> ReadStrings(hid_t dataset, const std::filesystem::path&
   if (H5Tget_class(type.get()) != H5T_STRING || H5Tis_variable_str(type.get()) != 0) {
     throw InputError(path, "malformed dataset file: " + name + " is not a fixed-length string");
   }
-  const size_t length = H5Tget_size(type.get());
+  const size_t length = FixedStringLength(type.get(), path, name);
   const std::vector<hsize_t> found = Dimensions(dataset, path);
   CheckClaimedSize(dataset, length, path, name);
   hsize_t count = 1;

@@ -538,6 +538,16 @@ TEST(DatasetFileTest, ContiguousStorageSmallerThanItsElementsIsOneLine) {
   EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0);
 }
 
+// Found by the same run: the sequence kinds' string type has length 0. The buffer for the cells
+// then held 1 byte, and libhdf5 wrote one per cell (a heap overflow under AddressSanitizer).
+TEST(DatasetFileTest, AStringTypeOfLength0IsOneLine) {
+  const fs::path path =
+      testing::SourcePath("tests/fuzz/regressions/dataset/string_type_of_length_0.h5");
+  const std::string error = ErrorOf([&] { DatasetReader::Open(path); }, path);
+  EXPECT_NE(error.find("sequence_kind has strings of length 0"), std::string::npos) << error;
+  EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0);
+}
+
 // A full disk, simulated with the file size limit: writes past it fail with EFBIG. (The limit
 // also holds for the in-memory file that takes the last writes of an abandoned file, so it is
 // lifted before the writer goes away; FullDiskBecomesAnInputError checks the whole path.)
