@@ -396,6 +396,24 @@ void CheckClaimedSize(hid_t dataset, size_t element_bytes, const std::filesystem
   }
 }
 
+namespace {
+
+// Tessera writes every number in the size it is read in. libhdf5 converts other sizes through a
+// buffer of the file's elements, whatever their claimed size (4 GB per element took 4 GB), and
+// for a floating-point type of 8,200 bytes its chunked read overran that buffer (a heap overflow
+// under AddressSanitizer); both found by the dataset fuzz target.
+void CheckElementSize(hid_t dataset, hid_t mem_type, const std::filesystem::path& path,
+                      const std::string& name) {
+  const Datatype file_type(Check(H5Dget_type(dataset), path, "cannot read " + name));
+  if (H5Tget_size(file_type.get()) != H5Tget_size(mem_type)) {
+    throw InputError(path, "malformed dataset file: " + name + " has elements of " +
+                               std::to_string(H5Tget_size(file_type.get())) + " bytes, expected " +
+                               std::to_string(H5Tget_size(mem_type)));
+  }
+}
+
+}  // namespace
+
 template <typename T>
 std::vector<T> ReadAll(hid_t dataset, hid_t mem_type, size_t expected_rank,
                        std::vector<hsize_t>* dims, const std::filesystem::path& path,
@@ -407,6 +425,7 @@ std::vector<T> ReadAll(hid_t dataset, hid_t mem_type, size_t expected_rank,
                                std::to_string(expected_rank));
   }
   CheckClaimedSize(dataset, sizeof(T), path, name);
+  CheckElementSize(dataset, mem_type, path, name);
   hsize_t elements = 1;
   for (const hsize_t d : found) elements *= d;
   std::vector<T> values(static_cast<size_t>(elements));
@@ -463,13 +482,7 @@ void ReadRows(hid_t dataset, hid_t mem_type, hsize_t first, hsize_t count, void*
   if (dims.empty() || first + count > dims[0]) {
     throw InputError(path, "malformed dataset file: " + name + " is too short");
   }
-  const Datatype file_type(Check(H5Dget_type(dataset), path, "cannot read " + name));
-  if (H5Tget_size(file_type.get()) != H5Tget_size(mem_type)) {
-    // libhdf5 would convert through a buffer of the file's elements, whatever their claimed size.
-    throw InputError(path, "malformed dataset file: " + name + " has elements of " +
-                               std::to_string(H5Tget_size(file_type.get())) + " bytes, expected " +
-                               std::to_string(H5Tget_size(mem_type)));
-  }
+  CheckElementSize(dataset, mem_type, path, name);
   std::vector<hsize_t> start(dims.size(), 0);
   start[0] = first;
   dims[0] = count;

@@ -548,6 +548,17 @@ TEST(DatasetFileTest, AStringTypeOfLength0IsOneLine) {
   EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0);
 }
 
+// Found by the next run: the bearings' floating-point type claims 8,200 bytes per element, and
+// libhdf5's chunked read overran its conversion buffer (a heap overflow under AddressSanitizer).
+TEST(DatasetFileTest, ANumberOfAnotherSizeThanTesserasIsOneLine) {
+  const fs::path path =
+      testing::SourcePath("tests/fuzz/regressions/dataset/float_element_of_8200_bytes.h5");
+  const std::string error = ErrorOf([&] { DatasetReader::Open(path); }, path);
+  EXPECT_NE(error.find("bearing_deg has elements of 8200 bytes, expected 8"), std::string::npos)
+      << error;
+  EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0);
+}
+
 // A full disk, simulated with the file size limit: writes past it fail with EFBIG. (The limit
 // also holds for the in-memory file that takes the last writes of an abandoned file, so it is
 // lifted before the writer goes away; FullDiskBecomesAnInputError checks the whole path.)
