@@ -26,6 +26,27 @@ std::string FirstLine(const fs::path& path) {
   return line;
 }
 
+// The first line after the %YAML directive that is not empty, a comment or a document start.
+std::string FirstContentLine(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  std::getline(in, line);  // the directive
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line.rfind("---", 0) == 0) continue;
+    return line.size() > 60 ? line.substr(0, 60) + "..." : line;
+  }
+  return "";
+}
+
+// OpenCV writes a model file as a mapping, each key at the start of a line. OpenCV 4.6's parser
+// loops forever on some other files, e.g. a sequence at the top whose later item is less indented
+// than the first ("  - 1", then "- --"; found by the model_file fuzz target), so a file that does
+// not open with a key never reaches it.
+bool StartsWithKey(const std::string& line) {
+  return line.empty() ||
+         !(line[0] == ' ' || line[0] == '\t' || line[0] == '-' || line[0] == '[' || line[0] == '{');
+}
+
 class Reader {
  public:
   explicit Reader(fs::path path) : path_(std::move(path)) {}
@@ -192,6 +213,9 @@ AttributeModel ReadSrlYamlModel(const fs::path& path) {
     if (first.find("\",\"") != std::string::npos || first.find(',') != std::string::npos)
       reader.Fail("it is a CSV table (first line: " + first + ")");
     reader.Fail("it does not begin with %YAML");
+  }
+  if (const std::string line = FirstContentLine(path); !StartsWithKey(line)) {
+    reader.Fail("it is not a mapping of keys as OpenCV writes (first entry: " + line + ")");
   }
   cv::FileStorage file;
   try {

@@ -73,6 +73,15 @@ TEST(SrlPublishedModels, TheCsvThatIsNotAModelIsRefused) {
   ExpectErrorNamingFile([&] { ReadModelFile(file); }, file, "it is a CSV table");
 }
 
+// Found by the model_file fuzz target: OpenCV 4.6's parser loops forever on this 48-byte file (a
+// sequence at the top, a later item less indented); it is refused before OpenCV reads it.
+TEST(SrlYamlModel, AFileThatDoesNotOpenWithAKeyIsRefusedBeforeOpenCv) {
+  const std::filesystem::path file =
+      testing::SourcePath("tests/fuzz/regressions/model_file/top_level_sequence_dedented.yaml");
+  ExpectErrorNamingFile([&] { ReadModelFile(file); }, file,
+                        "it is not a mapping of keys as OpenCV writes");
+}
+
 TEST(SrlPublishedModels, DamagedFilesAreRefusedNamingWhatIsWrong) {
   TESSERA_REQUIRE_REALDATA(gender, "srl/models/gender.yaml");
   const std::string text = testing::ReadFileBytes(gender);
