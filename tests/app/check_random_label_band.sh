@@ -28,3 +28,6 @@ assert len(measured) >= 4, f"only {len(measured)} random_label cells were measur
 outside = [c["cell"] for c in measured if not c["within"]]
 assert not outside, f"random_label outside the 99% band in {outside}"
 PY
+# The dataset and its two feature caches take 5 GB; a passed check keeps only its report, so the
+# suite fits on a CI disk (docs/design.md, Build pitfalls). A failed one leaves them for a look.
+rm -rf "$out/cache" "$out/demo.h5" "$out/synth"
