@@ -114,8 +114,10 @@ void PointBinner::BinOne(uint32_t i, const ScaledCloudView& cloud) {
   const float* p = cloud.xyz + 3 * size_t{i};
   const float x = p[0], y = p[1], z = cloud.ScaledZ(p[2]);
   // CropToBox's test; NaN fails it too, as CropToBox drops non-finite points first.
-  const bool in =
-      (std::abs(x) <= half_depth_) & (std::abs(y) <= half_width_) & (z >= 0.0f) & (z <= top_);
+  // Branch-free: the four tests as unsigned bits, so '&' does not short-circuit.
+  const bool in = (static_cast<unsigned>(std::abs(x) <= half_depth_) &
+                   static_cast<unsigned>(std::abs(y) <= half_width_) &
+                   static_cast<unsigned>(z >= 0.0f) & static_cast<unsigned>(z <= top_)) != 0u;
   kept_ += in;
   const float v[3] = {Clamp(x, -half_depth_, half_depth_), Clamp(y, -half_width_, half_width_),
                       Clamp(z, 0.0f, top_)};

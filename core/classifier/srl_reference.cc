@@ -137,7 +137,9 @@ std::array<double, kSrlFeatureCount> SrlVolumeFeatures(const SrlModel& m, const 
   if (points.size() < static_cast<size_t>(m.min_points)) return f;
   const auto n = static_cast<double>(points.size());
   auto p = [&](size_t i) {
-    return Eigen::Vector3d(cloud.xyz[3 * i], cloud.xyz[3 * i + 1], cloud.xyz[3 * i + 2]);
+    return Eigen::Vector3d(static_cast<double>(cloud.xyz[3 * i]),
+                           static_cast<double>(cloud.xyz[3 * i + 1]),
+                           static_cast<double>(cloud.xyz[3 * i + 2]));
   };
   auto set = [&](Feature id, double value) {
     if (Has(a, id)) f[static_cast<size_t>(id)] = value;

@@ -62,7 +62,7 @@ Eigen3 EigenOf(const Eigen::Matrix3d& scatter);
 inline double UpperMedian(std::vector<float>& values) {
   const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
   std::nth_element(values.begin(), middle, values.end());
-  return *middle;
+  return static_cast<double>(*middle);
 }
 
 // Full-range BT.601 without the +128 offset, on the 0..255 channels: rows Y', Cb, Cr, columns

@@ -145,8 +145,11 @@ class SrlScorer::Impl {
     half_width_ = static_cast<float>(box->box_width / 2.0);
     top_ = static_cast<float>(box->box_height);
     std::vector<VoxelBounds> bounds;
-    for (const SrlVolume& v : m_.volumes)
-      bounds.push_back({v.x0, v.y0, v.z0, v.x1, v.y1, v.z1, true, true, true});
+    for (const SrlVolume& v : m_.volumes) {
+      bounds.push_back({static_cast<double>(v.x0), static_cast<double>(v.y0),
+                        static_cast<double>(v.z0), static_cast<double>(v.x1),
+                        static_cast<double>(v.y1), static_cast<double>(v.z1), true, true, true});
+    }
     lookup_ = VoxelLookup(*box, bounds);
     // Only the volumes some tree uses are computed, in the order they first appear.
     std::vector<bool> used(m_.volumes.size(), false);
@@ -336,7 +339,8 @@ class SrlScorer::Impl {
     m.ss[5] = Total(zz);
 #endif
     for (; i < padded; ++i) {
-      const double p[3] = {x[i], y[i], z[i]};
+      const double p[3] = {static_cast<double>(x[i]), static_cast<double>(y[i]),
+                           static_cast<double>(z[i])};
       for (int a = 0; a < 3; ++a) m.s[a] += p[a];
       m.ss[0] += p[0] * p[0];
       m.ss[1] += p[0] * p[1];

@@ -26,9 +26,11 @@ Standardiser FitStandardiser(const std::vector<float>& x, int dim,
   const auto d = static_cast<size_t>(dim);
   for (size_t j = 0; j < d; ++j) {
     double sum = 0.0, sum2 = 0.0;
-    for (size_t r : rows) sum += double{x[r * d + j]};
+    for (size_t r : rows) sum += static_cast<double>(x[r * d + j]);
     const double m = sum / static_cast<double>(rows.size());
-    for (size_t r : rows) sum2 += (double{x[r * d + j]} - m) * (double{x[r * d + j]} - m);
+    for (size_t r : rows) {
+      sum2 += (static_cast<double>(x[r * d + j]) - m) * (static_cast<double>(x[r * d + j]) - m);
+    }
     const double sd =
         rows.size() > 1 ? std::sqrt(sum2 / static_cast<double>(rows.size() - 1)) : 0.0;
     s.mean[j] = static_cast<float>(m);

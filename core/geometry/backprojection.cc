@@ -52,8 +52,8 @@ void ForEachPoint(const PointCloud& cloud, F&& f) {
   for (int v = 0; v < cloud.height; ++v) {
     for (int u = 0; u < cloud.width; ++u, p += 3) {
       if (!IsFinitePoint(p) || !IsDepth(p[2])) continue;
-      const double z = p[2];
-      f(u, v, double{p[0]} / z, double{p[1]} / z);
+      const double z = static_cast<double>(p[2]);
+      f(u, v, static_cast<double>(p[0]) / z, static_cast<double>(p[1]) / z);
     }
   }
 }
@@ -82,8 +82,8 @@ PointCloud BackProject(const cv::Mat& depth, const cv::Mat& rgb, const Intrinsic
         out[0] = out[1] = out[2] = kNan;
         continue;
       }
-      out[0] = static_cast<float>((u - intrinsics.cx) * double{z} / intrinsics.fx);
-      out[1] = static_cast<float>(y_per_z * double{z});
+      out[0] = static_cast<float>((u - intrinsics.cx) * static_cast<double>(z) / intrinsics.fx);
+      out[1] = static_cast<float>(y_per_z * static_cast<double>(z));
       out[2] = z;
     }
   }
@@ -105,7 +105,10 @@ PointCloud Transform(const PointCloud& cloud, const Eigen::Matrix4d& transform) 
   for (size_t i = 0; i < out.size(); ++i) {
     float* p = &out.xyz[3 * i];
     if (!IsFinitePoint(p)) continue;
-    const Eigen::Vector3d q = rotation * Eigen::Vector3d(p[0], p[1], p[2]) + translation;
+    const Eigen::Vector3d q =
+        rotation * Eigen::Vector3d(static_cast<double>(p[0]), static_cast<double>(p[1]),
+                                   static_cast<double>(p[2])) +
+        translation;
     for (int k = 0; k < 3; ++k) p[k] = static_cast<float>(q[k]);
   }
   return out;

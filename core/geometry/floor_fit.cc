@@ -79,7 +79,7 @@ std::optional<Plane> LargestPlane(const PclCloud::ConstPtr& points,
   model->optimizeModelCoefficients(plane.inliers, coefficients, refined);
   model->selectWithinDistance(refined, options.distance_threshold_m, plane.inliers);
   Eigen::Vector3d normal = refined.head<3>().cast<double>();
-  double offset = double{refined[3]} / normal.norm();
+  double offset = static_cast<double>(refined[3]) / normal.norm();
   normal.normalize();
   if (offset < 0.0) {  // n . p + d = 0 with d > 0: n points from the plane to the sensor at 0
     normal = -normal;

@@ -28,7 +28,7 @@ PointCloud PersonPointsWorld(const cv::Mat& depth, const cv::Mat& rgb, const cv:
     for (int u = 0; u < depth.cols; ++u) {
       const float z = z_row[u];
       if (m_row[u] != instance || !(z > 0.0f)) continue;
-      const double zd = z;
+      const double zd = static_cast<double>(z);
       const Eigen::Vector3d camera((u - intrinsics.cx) * zd / intrinsics.fx,
                                    (v - intrinsics.cy) * zd / intrinsics.fy, zd);
       const Eigen::Vector3d world = r * camera + t;

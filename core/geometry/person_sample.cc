@@ -54,7 +54,7 @@ std::vector<Candidate> Candidates(const cv::Mat& depth, const cv::Mat& mask,
       const float z = z_row[u];
       if (!(z > 0.0f) || (m_row != nullptr && m_row[u] != value)) continue;
       if (s_row != nullptr && s_row[u] == 0) continue;
-      const double zd = z;
+      const double zd = static_cast<double>(z);
       const Eigen::Vector3d camera((u - intrinsics.cx) * zd / intrinsics.fx,
                                    (v - intrinsics.cy) * zd / intrinsics.fy, zd);
       const Eigen::Vector3d world = r * camera + t;
@@ -82,7 +82,7 @@ std::vector<Candidate> WithoutMixedPixels(std::vector<Candidate> candidates, boo
   constexpr int kRadius = 2;
   // A border of NaN: every candidate has its whole window to look at.
   cv::Mat depth(v1 - v0 + 1 + 2 * kRadius, u1 - u0 + 1 + 2 * kRadius, CV_32FC1,
-                cv::Scalar(std::nanf("")));
+                cv::Scalar(static_cast<double>(std::nanf(""))));
   for (const Candidate& c : candidates)
     depth.at<float>(c.v - v0 + kRadius, c.u - u0 + kRadius) = c.depth;
   std::vector<Candidate> kept;

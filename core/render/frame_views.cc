@@ -119,7 +119,7 @@ cv::Mat BirdsEyeView(const PointCloud& world_cloud, const std::vector<ViewAnnota
   for (size_t i = 0; i < world_cloud.size(); ++i) {
     const float x = xyz[3 * i], y = xyz[3 * i + 1], z = xyz[3 * i + 2];
     if (!std::isfinite(x) || static_cast<double>(z) > o.max_height_m) continue;
-    const cv::Point p = to_pixel(x, y);
+    const cv::Point p = to_pixel(static_cast<double>(x), static_cast<double>(y));
     if (p.x < 0 || p.y < 0 || p.x >= width || p.y >= height) continue;
     cv::Vec3b c = world_cloud.HasColour()
                       ? cv::Vec3b(world_cloud.rgb[3 * i], world_cloud.rgb[3 * i + 1],

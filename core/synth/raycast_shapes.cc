@@ -229,7 +229,8 @@ IdealImage MakeIdealImage(const Intrinsics& k, const CameraToWorld& camera_to_wo
       depth[u] = buffer.z[at];
       normal[u] = (code & 7) != kFaceFromPoint
                       ? face_normals[static_cast<size_t>(code)]
-                      : CurvedNormal(cam[i], {xs[static_cast<size_t>(u)], y, 1.0}, buffer.z[at]);
+                      : CurvedNormal(cam[i], {xs[static_cast<size_t>(u)], y, 1.0},
+                                     static_cast<double>(buffer.z[at]));
       index[u] = code >> 3;
       instance[u] = instances[i];
     }

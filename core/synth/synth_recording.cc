@@ -132,7 +132,7 @@ bool HandSeen(const IdealImage& ideal, const PrimitiveList& primitives, uint16_t
       if (index < 0) continue;
       const Primitive& p = primitives[static_cast<size_t>(index)];
       if (p.instance == instance && p.part == Part::kHand &&
-          std::abs(double{ideal.depth.at<float>(v, u)} - camera.z()) < 0.1)
+          std::abs(static_cast<double>(ideal.depth.at<float>(v, u)) - camera.z()) < 0.1)
         return true;
     }
   }

@@ -92,8 +92,8 @@ pcl::PointCloud<Point>::Ptr CameraCloud(const cv::Mat& depth, const cv::Mat& rgb
         p.x = p.y = p.z = nan;
         continue;
       }
-      p.x = static_cast<float>((u - k.cx) * double{z[u]} / k.fx);
-      p.y = static_cast<float>((v - k.cy) * double{z[u]} / k.fy);
+      p.x = static_cast<float>((u - k.cx) * static_cast<double>(z[u]) / k.fx);
+      p.y = static_cast<float>((v - k.cy) * static_cast<double>(z[u]) / k.fy);
       p.z = z[u];
     }
   }
@@ -154,12 +154,12 @@ std::vector<PclPersonDetection> PclPeopleDetector::Detect(const cv::Mat& depth, 
   app.compute(clusters);
   std::vector<PclPersonDetection> out;
   for (pcl::people::PersonCluster<Point>& c : clusters) {
-    if (double{c.getPersonConfidence()} < o.min_confidence) continue;
+    if (static_cast<double>(c.getPersonConfidence()) < o.min_confidence) continue;
     PclPersonDetection d;
     d.head_top = ToWorld(camera_to_world, c.getTTop());
     d.centroid = ToWorld(camera_to_world, c.getTCenter());
     d.box = WindowBox(c.getTTop(), c.getTBottom(), intrinsics);
-    d.confidence = c.getPersonConfidence();
+    d.confidence = static_cast<double>(c.getPersonConfidence());
     out.push_back(d);
   }
   return out;

@@ -74,7 +74,9 @@ int ClampedPixel(double pixel, int last) {
 }
 
 std::optional<PixelBox> BoxOf(const Skeleton& skeleton, const Intrinsics& k) {
-  double u0 = INFINITY, v0 = INFINITY, u1 = -INFINITY, v1 = -INFINITY, z_sum = 0.0;
+  double u0 = static_cast<double>(INFINITY), v0 = static_cast<double>(INFINITY);
+  double u1 = static_cast<double>(-INFINITY), v1 = static_cast<double>(-INFINITY);
+  double z_sum = 0.0;
   int count = 0;
   for (const auto& joint : skeleton.joints) {
     if (!joint) continue;

@@ -43,7 +43,7 @@ PointCloud RandomCloud(std::mt19937& rng, const CloudSpec& spec) {
       if (u(rng) < spec.on_faces) q = std::round(q / 0.0125) * 0.0125;
     }
     if (u(rng) < spec.outside) p[static_cast<size_t>(rng() % 3)] += u(rng) < 0.5 ? -1.0 : 2.5;
-    if (spec.holes && u(rng) < 0.1) p[0] = p[1] = p[2] = kNan;
+    if (spec.holes && u(rng) < 0.1) p[0] = p[1] = p[2] = static_cast<double>(kNan);
     for (const double q : p) c.xyz.push_back(static_cast<float>(q));
     if (spec.colour) {
       const auto level = static_cast<int>(255 * z / spec.height);

@@ -191,7 +191,9 @@ TEST(FeatureRow, APointOnAFaceIsInBExactlyWhenItIsInAVoxel) {
     cloud.height = 1;
     const bool inside = CropToBox(cloud, set.options).size() == 1;
     int holders = 0;
-    for (const Voxel& v : set.voxels) holders += v.Contains(x, 0.0, 0.5) ? 1 : 0;
+    for (const Voxel& v : set.voxels) {
+      holders += v.Contains(static_cast<double>(x), 0.0, 0.5) ? 1 : 0;
+    }
     if (inside) {
       EXPECT_EQ(holders, static_cast<int>(set.tessellations.size())) << x;
     } else {

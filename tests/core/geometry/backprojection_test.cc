@@ -21,7 +21,7 @@ const float* PointAt(const PointCloud& cloud, int u, int v) {
 }
 
 TEST(BackProject, FollowsThePixelConvention) {
-  cv::Mat depth(3, 4, CV_32FC1, cv::Scalar(2.0f));
+  cv::Mat depth(3, 4, CV_32FC1, cv::Scalar(2.0));
   depth.at<float>(2, 3) = 4.0f;
   const PointCloud cloud = BackProject(depth, cv::Mat(), SmallIntrinsics());
   ASSERT_EQ(cloud.width, 4);
@@ -40,7 +40,7 @@ TEST(BackProject, FollowsThePixelConvention) {
 }
 
 TEST(BackProject, MissingDepthNeverBecomesTheOrigin) {
-  cv::Mat depth(3, 4, CV_32FC1, cv::Scalar(1.0f));
+  cv::Mat depth(3, 4, CV_32FC1, cv::Scalar(1.0));
   depth.at<float>(0, 0) = 0.0f;
   depth.at<float>(0, 1) = kNan;
   depth.at<float>(0, 2) = -1.0f;
@@ -91,7 +91,7 @@ TEST(BackProject, CopiesColourAndRoundTripsThroughDepthOfOrganizedCloud) {
 TEST(BackProject, RejectsWrongTypes) {
   const cv::Mat depth16(3, 4, CV_16UC1, cv::Scalar(1000));
   EXPECT_THROW(BackProject(depth16, cv::Mat(), SmallIntrinsics()), std::invalid_argument);
-  const cv::Mat depth(3, 4, CV_32FC1, cv::Scalar(1.0f));
+  const cv::Mat depth(3, 4, CV_32FC1, cv::Scalar(1.0));
   const cv::Mat small_rgb(2, 2, CV_8UC3);
   EXPECT_THROW(BackProject(depth, small_rgb, SmallIntrinsics()), std::invalid_argument);
   EXPECT_THROW(BackProject(depth, cv::Mat(), Intrinsics{}), std::invalid_argument);

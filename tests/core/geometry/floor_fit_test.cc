@@ -35,7 +35,7 @@ PointCloud RenderScene(const std::vector<ScenePlane>& planes, double noise_m, un
   const Intrinsics k{640, 480, 525.0, 525.0, 319.5, 239.5};
   std::mt19937 random(seed);
   std::normal_distribution<double> noise(0.0, noise_m);
-  cv::Mat depth(480, 640, CV_32FC1, cv::Scalar(0.0f));
+  cv::Mat depth(480, 640, CV_32FC1, cv::Scalar(0.0));
   for (int v = 0; v < 480; ++v) {
     for (int u = 0; u < 640; ++u) {
       const Eigen::Vector3d ray((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
@@ -87,7 +87,7 @@ TEST_P(FloorFitRecovers, HeightPitchAndRoll) {
   double worst = 0.0;
   for (size_t i = 0; i < world.size(); ++i) {
     if (std::isfinite(world.xyz[3 * i + 2]))
-      worst = std::max(worst, std::abs(double{world.xyz[3 * i + 2]}));
+      worst = std::max(worst, std::abs(static_cast<double>(world.xyz[3 * i + 2])));
   }
   EXPECT_LT(worst, 0.05);  // noise of 5 mm in depth, far points included
 }

@@ -23,7 +23,7 @@ CameraToWorld CameraPose() {
 }
 
 struct Frame {
-  cv::Mat depth = cv::Mat(kH, kW, CV_32FC1, cv::Scalar(3.0f));  // the wall
+  cv::Mat depth = cv::Mat(kH, kW, CV_32FC1, cv::Scalar(3.0));  // the wall
   cv::Mat mask = cv::Mat::zeros(kH, kW, CV_16UC1);
 };
 
@@ -31,7 +31,7 @@ struct Frame {
 // the person and the wall, as a time-of-flight sensor mixes them.
 Frame PersonWithMixedEdge() {
   Frame f;
-  f.depth(cv::Rect(kU0, kV0, kU1 - kU0, kV1 - kV0)).setTo(2.0f);
+  f.depth(cv::Rect(kU0, kV0, kU1 - kU0, kV1 - kV0)).setTo(2.0);
   f.mask(cv::Rect(kU0, kV0, kU1 - kU0 + 1, kV1 - kV0)).setTo(1);
   for (int v = kV0; v < kV1; ++v)
     f.depth.at<float>(v, kU1) = 2.55f + 0.002f * static_cast<float>(v);

@@ -67,7 +67,7 @@ TEST(SensorModel, AxialNoiseFollowsTheModelWithoutBias) {
     int n = 0;
     ForEach<float>(s.frame.depth, [&](float measured, const int*) {
       if (std::isnan(measured)) return;
-      const double d = measured;
+      const double d = static_cast<double>(measured);
       sum += d - z;
       sum2 += (d - z) * (d - z);
       ++n;

@@ -27,7 +27,7 @@ namespace fs = std::filesystem;
 double Median(std::vector<float> values) {
   std::nth_element(values.begin(), values.begin() + static_cast<long>(values.size() / 2),
                    values.end());
-  return values[values.size() / 2];
+  return static_cast<double>(values[values.size() / 2]);
 }
 
 TEST(RealSrl, TestCloudHasItsPointsColoursAndCentre) {
@@ -164,7 +164,10 @@ TEST(RealGrabber, DepthAndXmlBackProjectToThePcd) {
     for (int c = 0; c < 3; ++c) {
       const size_t k = 3 * i + static_cast<size_t>(c);
       if (ours.rgb[k] != theirs.rgb[k]) ++colour_differs;
-      if (a && b) worst = std::max(worst, std::abs(double{ours.xyz[k]} - double{theirs.xyz[k]}));
+      if (a && b) {
+        worst = std::max(
+            worst, std::abs(static_cast<double>(ours.xyz[k]) - static_cast<double>(theirs.xyz[k])));
+      }
     }
     both += a && b;
   }
