@@ -23,7 +23,7 @@ using boost_internal::kMissingCode;
 using boost_internal::QuantisedMatrix;
 using boost_internal::SplitChoice;
 
-enum Branch { kLeft = 0, kRight = 1, kMissing = 2 };
+enum Branch { kLeft = 0, kRight = 1, kMissingBranch = 2 };
 
 // A chosen stump before its threshold is turned back into raw units.
 struct WeakStump {
@@ -109,7 +109,7 @@ std::array<double, 3> BranchOutputs(BoostKind kind, const BranchWeights& w, doub
 }
 
 Branch BranchOf(uint8_t code, uint32_t bin) {
-  if (code == kMissingCode) return kMissing;
+  if (code == kMissingCode) return kMissingBranch;
   return code <= bin ? kLeft : kRight;
 }
 
@@ -177,7 +177,7 @@ BoostModel ToModel(const TrainingSet& data, BoostKind kind, int bins,
     out.threshold = s.bin < edges[u].size() ? static_cast<double>(edges[u][s.bin]) : 0.0;
     out.left = s.output[kLeft];
     out.right = s.output[kRight];
-    out.missing = s.output[kMissing];
+    out.missing = s.output[kMissingBranch];
     out.weight = s.weight;
     model.stumps.push_back(out);
   }

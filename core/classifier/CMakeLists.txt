@@ -17,7 +17,6 @@ target_link_libraries(tessera_core PRIVATE nlohmann_json::nlohmann_json)
 # (-Wpsabi).
 set_source_files_properties(colour_codes.cc TARGET_DIRECTORY tessera_core PROPERTIES
   COMPILE_OPTIONS "-Wno-psabi")
-# Its sums are of integers small enough to be exact in any order (list_sums.cc), which lets the
-# compiler add them several lanes at once.
+# Its counting sort by list is a hot loop of the real-time classifier (docs/PERFORMANCE.md).
 set_source_files_properties(list_sums.cc TARGET_DIRECTORY tessera_core PROPERTIES
-  COMPILE_OPTIONS "-O3;-fassociative-math;-fno-signed-zeros;-fno-trapping-math")
+  COMPILE_OPTIONS "-O3")

@@ -1,8 +1,8 @@
 #pragma once
 
 // The exact sums of the points of each voxel list (VoxelLookup): every point is added once, into
-// its list, and a voxel's sums are then those of the lists holding it. Not part of the public
-// interface.
+// its list (core/features/grouped_sums.h), and a voxel's sums are then those of the lists
+// holding it. Not part of the public interface.
 
 #include <array>
 #include <cstdint>
@@ -10,31 +10,9 @@
 #include <vector>
 
 #include "core/classifier/point_binner.h"
-#include "core/features/voxel_moments.h"
+#include "core/features/grouped_sums.h"
 
 namespace tessera {
-
-// What a model's voxels need summed.
-enum SumGroup : uint32_t {
-  kGeometrySums = 1,  // Σ q and Σ q_a q_b
-  kExtentSums = 2,    // min and max q
-  kRgbSums = 4,
-  kHsvSums = 8,
-  kYCbCrSums = 16,
-};
-uint32_t SumGroupsOf(FeatureMask mask);  // colour groups included; drop them without colour
-
-// The sums of one list, as detail::VoxelMoments holds them but in 64 bits.
-struct ListSums {
-  int64_t n = 0;
-  std::array<int64_t, 3> sum{};
-  std::array<int64_t, 6> cross{};
-  std::array<int32_t, 3> lo{}, hi{};
-  std::array<int64_t, detail::kChannels> colour{}, colour_sq{};
-};
-
-// Adds the sums of `groups` of `list` into `m`.
-void AddListSums(const ListSums& list, uint32_t groups, detail::VoxelMoments& m);
 
 class ListSummer {
  public:

@@ -40,34 +40,9 @@ void CentrePoints(const PointCloud& cloud, const VoxelPoints& in, const GridPoin
   }
 }
 
-// The largest distance from the centre, in grid units, that a point inside the voxel can have.
-int64_t GridBound(const VoxelBounds& voxel) {
-  const double half =
-      0.5 * std::max({voxel.x1 - voxel.x0, voxel.y1 - voxel.y0, voxel.z1 - voxel.z0});
-  if (!(2 * half <= kMaxVoxelSide)) {
-    throw std::invalid_argument("voxel features: the voxel is more than 2 km across");
-  }
-  return detail::GridCoordinate(half) + 2;  // + the rounding of the centre and of a point
-}
-
-// The median of the centred grid coordinates from the voxel's coordinates in ascending order:
-// the grid keeps the order, so these are the values MedianOf selects.
-double SortedMedian(std::span<const float> sorted, int64_t centre) {
-  const auto at = [&](size_t k) {
-    return static_cast<double>(detail::GridCoordinate(static_cast<double>(sorted[k])) - centre);
-  };
-  const size_t mid = sorted.size() / 2;
-  if (sorted.size() % 2 == 1) return at(mid);
-  return 0.5 * (at(mid - 1) + at(mid));
-}
-
-std::array<double, 3> Medians(const VoxelPoints& in, const GridPoint& centre, VoxelScratch& s) {
+std::array<double, 3> Medians(VoxelScratch& s) {
   std::array<double, 3> median;
   for (size_t a = 0; a < 3; ++a) {
-    if (in.sorted[a].size() == s.points.size()) {
-      median[a] = SortedMedian(in.sorted[a], centre[a]);
-      continue;
-    }
     s.values.resize(s.points.size());
     for (size_t k = 0; k < s.points.size(); ++k) s.values[k] = s.points[k][a];
     median[a] = detail::MedianOf(s.values);
@@ -177,15 +152,18 @@ void EigenFeatures(const Eigen::Matrix3d& scatter, double n, double* f) {
   f[8] = l3 / n;
 }
 
-void EncodeColours(const PointCloud& cloud, std::vector<ColourCode>& codes) {
-  codes.clear();
-  if (!cloud.HasColour()) return;
-  for (size_t i = 0; i < cloud.size(); ++i) codes.push_back(EncodeColour(&cloud.rgb[3 * i]));
-}
-
 void GridCoordinates(const PointCloud& cloud, std::vector<GridPoint>& grid) {
   grid.clear();
   for (size_t i = 0; i < cloud.size(); ++i) grid.push_back(GridOf(&cloud.xyz[3 * i]));
+}
+
+int64_t GridBound(const VoxelBounds& voxel) {
+  const double half =
+      0.5 * std::max({voxel.x1 - voxel.x0, voxel.y1 - voxel.y0, voxel.z1 - voxel.z0});
+  if (!(2 * half <= kMaxVoxelSide)) {
+    throw std::invalid_argument("voxel features: the voxel is more than 2 km across");
+  }
+  return GridCoordinate(half) + 2;  // + the rounding of the centre and of a point
 }
 
 GridPoint GridCentre(const VoxelBounds& voxel) {
@@ -201,19 +179,17 @@ void FeaturesOfPoints(const PointCloud& cloud, const VoxelPoints& in, int64_t cl
   CentrePoints(cloud, in, centre, scratch.points);
   VoxelMoments m;
   m.AddPoints(scratch.points, GridBound(voxel));
-  if (cloud.HasColour() && in.codes != nullptr) {
-    m.AddColours(in.indices.size(),
-                 [&](size_t k) -> const ColourCode& { return in.codes[in.indices[k]]; });
-  } else if (cloud.HasColour()) {
+  if (cloud.HasColour()) {
     scratch.codes.clear();
-    for (const uint32_t i : in.indices)
+    for (const uint32_t i : in.indices) {
       scratch.codes.push_back(EncodeColour(&cloud.rgb[3 * size_t{i}]));
+    }
     m.AddColours(scratch.codes.size(),
                  [&](size_t k) -> const ColourCode& { return scratch.codes[k]; });
   }
   FeaturesFromMoments(m, cloud_points, cloud.HasColour(), kAllFeatures, f.data());
-  PointFeatures(scratch.points, CentredMean(m, GridPoint{}), Medians(in, centre, scratch),
-                kAllFeatures, f.data());
+  PointFeatures(scratch.points, CentredMean(m, GridPoint{}), Medians(scratch), kAllFeatures,
+                f.data());
 }
 
 }  // namespace detail

@@ -2,9 +2,8 @@
 
 // Internal to core (core/features and the classifier): what ComputeFeatureRow shares with
 // ComputeFeaturesOfPoints, so that a row computes every voxel with the very same arithmetic
-// (bit-identical values) while encoding the colours and putting the coordinates on the grid once
-// per cloud instead of once per voxel, taking the medians from presorted coordinates instead of
-// selecting them per voxel, and reusing its buffers.
+// (bit-identical values): the grid, the voxel centre and bound, the eigenvalue features, and the
+// definition itself for voxels that are no grid.
 
 #include <Eigen/Core>
 #include <array>
@@ -17,18 +16,13 @@
 
 namespace tessera::detail {
 
-// Into `codes`, one per point (none for a cloud without colour).
-void EncodeColours(const PointCloud& cloud, std::vector<ColourCode>& codes);
 // Into `grid`, each point's coordinates on the grid (GridCoordinate), one per point.
 void GridCoordinates(const PointCloud& cloud, std::vector<GridPoint>& grid);
 
 // The points of one voxel and what a caller may have prepared for them.
 struct VoxelPoints {
   std::span<const uint32_t> indices;  // into the cloud, ascending
-  const ColourCode* codes = nullptr;  // per point of the cloud (EncodeColours), or made here
   const GridPoint* grid = nullptr;    // per point of the cloud (GridCoordinates), or made here
-  // The voxel's x, y and z coordinates, each ascending (empty: the medians are selected here).
-  std::array<std::span<const float>, 3> sorted{};
 };
 
 // Buffers of one voxel, kept between voxels so that no voxel allocates.
@@ -44,6 +38,8 @@ void EigenFeatures(const Eigen::Matrix3d& scatter, double n, double* f);
 
 // The voxel centre on the grid: the origin of the coordinates f7 and f8 are computed in.
 GridPoint GridCentre(const VoxelBounds& voxel);
+// The largest distance from the centre, in grid units, that a point inside the voxel can have.
+int64_t GridBound(const VoxelBounds& voxel);
 
 // ComputeFeaturesOfPoints.
 void FeaturesOfPoints(const PointCloud& cloud, const VoxelPoints& points, int64_t cloud_points,

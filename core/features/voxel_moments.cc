@@ -1,6 +1,9 @@
 #include "core/features/voxel_moments.h"
 
 #include <Eigen/Core>
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include "core/features/voxel_features.h"
 #include "core/features/voxel_features_detail.h"
@@ -215,29 +218,136 @@ double MedianOf(std::vector<int64_t>& values) {
   return 0.5 * (static_cast<double>(middle[0]) + static_cast<double>(middle[1]));
 }
 
+namespace {
+
+constexpr double kGridUnitFourth = kGridUnit * kGridUnit * kGridUnit * kGridUnit;
+
 // Each point's term is rounded to an integer (‖d − d̄‖² to grid units², ‖d − m‖ to grid units)
-// before it is summed, so that the sums too are the same in any order.
-void PointFeatures(std::span<const GridPoint> d, const std::array<double, 3>& mean,
-                   const std::array<double, 3>& median, FeatureMask mask, double* f) {
-  const auto squared_distance = [](const GridPoint& p, const std::array<double, 3>& from) {
-    const double x = static_cast<double>(p[0]) - from[0], y = static_cast<double>(p[1]) - from[1],
-                 z = static_cast<double>(p[2]) - from[2];
-    return x * x + y * y + z * z;
-  };
+// before it is summed, so that the sums too are the same in any order. p is a point's
+// coordinates relative to the voxel centre.
+double SquaredDistance(const std::array<double, 3>& p, const std::array<double, 3>& from) {
+  const double x = p[0] - from[0], y = p[1] - from[1], z = p[2] - from[2];
+  return x * x + y * y + z * z;
+}
+Int128 FourthPowerTerm(const std::array<double, 3>& p, const std::array<double, 3>& mean) {
+  const int64_t sq = RoundToInteger(SquaredDistance(p, mean));
+  return Int128{sq} * sq;
+}
+int64_t DistanceTerm(const std::array<double, 3>& p, const std::array<double, 3>& median) {
+  return RoundToInteger(std::sqrt(SquaredDistance(p, median)));
+}
+
+std::array<double, 3> At(const PointColumns& d, size_t k) {
+  return {static_cast<double>(d.x[k]), static_cast<double>(d.y[k]), static_cast<double>(d.z[k])};
+}
+
+template <typename PointAt>
+void PointFeaturesOf(size_t n, PointAt at, const std::array<double, 3>& mean,
+                     const std::array<double, 3>& median, FeatureMask mask, double* f) {
   if (mask & FeatureBit(6)) {
     Int128 sum_fourth = 0;  // Σ ‖d − d̄‖⁴ in grid units⁴
-    for (const GridPoint& p : d) {
-      const int64_t sq = RoundToInteger(squared_distance(p, mean));
-      sum_fourth += Int128{sq} * sq;
-    }
-    const double unit_fourth = kGridUnit * kGridUnit * kGridUnit * kGridUnit;
-    f[6] = Ratio(static_cast<double>(sum_fourth) * unit_fourth, f[5]);  // as printed: no 1/n
+    for (size_t k = 0; k < n; ++k) sum_fourth += FourthPowerTerm(at(k), mean);
+    f[6] = Ratio(static_cast<double>(sum_fourth) * kGridUnitFourth, f[5]);  // as printed: no 1/n
   }
   if (mask & FeatureBit(7)) {
     int64_t sum = 0;
-    for (const GridPoint& p : d) sum += RoundToInteger(std::sqrt(squared_distance(p, median)));
-    f[7] = static_cast<double>(sum) * kGridUnit / static_cast<double>(d.size());
+    for (size_t k = 0; k < n; ++k) sum += DistanceTerm(at(k), median);
+    f[7] = static_cast<double>(sum) * kGridUnit / static_cast<double>(n);
   }
+}
+
+}  // namespace
+
+void PointFeatures(std::span<const GridPoint> d, const std::array<double, 3>& mean,
+                   const std::array<double, 3>& median, FeatureMask mask, double* f) {
+  PointFeaturesOf(
+      d.size(),
+      [&](size_t k) {
+        return std::array<double, 3>{static_cast<double>(d[k][0]), static_cast<double>(d[k][1]),
+                                     static_cast<double>(d[k][2])};
+      },
+      mean, median, mask, f);
+}
+
+#if defined(__x86_64__)
+namespace {
+
+// f7 and f8 four points at a time where the CPU has AVX2 (picked at run time): each lane does
+// PointFeaturesOf's operations in its order (no FMA: the target adds none, and this file is built
+// with -ffp-contract=off), so the bits are the same; the points of the last incomplete four go
+// to PointFeaturesOf's own terms.
+#define TESSERA_AVX2 __attribute__((target("avx2")))
+
+TESSERA_AVX2 __m256d SquaredDistances(__m256d x, __m256d y, __m256d z,
+                                      const std::array<double, 3>& from) {
+  const __m256d a = _mm256_sub_pd(x, _mm256_set1_pd(from[0]));
+  const __m256d b = _mm256_sub_pd(y, _mm256_set1_pd(from[1]));
+  const __m256d c = _mm256_sub_pd(z, _mm256_set1_pd(from[2]));
+  return _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(a, a), _mm256_mul_pd(b, b)),
+                       _mm256_mul_pd(c, c));
+}
+
+// Non-negative doubles below 2^52 rounded as RoundToInteger rounds them, as 64-bit integers:
+// adding 2^52 leaves the integer in the low bits of the mantissa, rounded in the current mode.
+TESSERA_AVX2 __m256i RoundNonNegative(__m256d v) {
+  const __m256d two52 = _mm256_set1_pd(0x1p52);
+  return _mm256_sub_epi64(_mm256_castpd_si256(_mm256_add_pd(v, two52)), _mm256_castpd_si256(two52));
+}
+
+TESSERA_AVX2 __m256d Load(const int32_t* v) {
+  return _mm256_cvtepi32_pd(_mm_loadu_si128(reinterpret_cast<const __m128i*>(v)));
+}
+
+TESSERA_AVX2 void PointFeaturesInFours(const PointColumns& d, const std::array<double, 3>& mean,
+                                       const std::array<double, 3>& median, FeatureMask mask,
+                                       double* f) {
+  const bool fourth = (mask & FeatureBit(6)) != 0, distance = (mask & FeatureBit(7)) != 0;
+  const size_t fours = d.n / 4 * 4;
+  Int128 sum_fourth = 0;  // Σ ‖d − d̄‖⁴ in grid units⁴
+  __m256i distances = _mm256_setzero_si256();
+  for (size_t k = 0; k < fours; k += 4) {
+    const __m256d x = Load(d.x + k), y = Load(d.y + k), z = Load(d.z + k);
+    if (fourth) {
+      alignas(32) int64_t sq[4];
+      _mm256_store_si256(reinterpret_cast<__m256i*>(sq),
+                         RoundNonNegative(SquaredDistances(x, y, z, mean)));
+      for (const int64_t s : sq) sum_fourth += Int128{s} * s;
+    }
+    if (distance) {
+      distances = _mm256_add_epi64(
+          distances, RoundNonNegative(_mm256_sqrt_pd(SquaredDistances(x, y, z, median))));
+    }
+  }
+  const PointColumns rest{d.x + fours, d.y + fours, d.z + fours, d.n - fours, d.bound};
+  if (fourth) {
+    for (size_t k = 0; k < rest.n; ++k) sum_fourth += FourthPowerTerm(At(rest, k), mean);
+    f[6] = Ratio(static_cast<double>(sum_fourth) * kGridUnitFourth, f[5]);  // as printed: no 1/n
+  }
+  if (distance) {
+    alignas(32) int64_t lanes[4];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(lanes), distances);
+    int64_t sum = lanes[0] + lanes[1] + lanes[2] + lanes[3];
+    for (size_t k = 0; k < rest.n; ++k) sum += DistanceTerm(At(rest, k), median);
+    f[7] = static_cast<double>(sum) * kGridUnit / static_cast<double>(d.n);
+  }
+}
+
+const bool kHasAvx2 = __builtin_cpu_supports("avx2");
+
+}  // namespace
+#endif
+
+void PointFeatures(const PointColumns& d, const std::array<double, 3>& mean,
+                   const std::array<double, 3>& median, FeatureMask mask, double* f) {
+#if defined(__x86_64__)
+  // |d − from| < 2 bound per axis, so the squared distances stay below 12 bound² < 2^52.
+  if (kHasAvx2 && d.bound < (int64_t{1} << 24)) {
+    PointFeaturesInFours(d, mean, median, mask, f);
+    return;
+  }
+#endif
+  PointFeaturesOf(
+      d.n, [&](size_t k) { return At(d, k); }, mean, median, mask, f);
 }
 
 }  // namespace tessera::detail

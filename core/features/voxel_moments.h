@@ -147,6 +147,15 @@ double MedianOf(std::vector<int64_t>& values);
 // medians.
 void PointFeatures(std::span<const GridPoint> d, const std::array<double, 3>& mean,
                    const std::array<double, 3>& median, FeatureMask mask, double* f);
+// The same of n points given as three columns of coordinates relative to the voxel centre, each
+// at most `bound` from it.
+struct PointColumns {
+  const int32_t *x, *y, *z;
+  size_t n;
+  int64_t bound;
+};
+void PointFeatures(const PointColumns& d, const std::array<double, 3>& mean,
+                   const std::array<double, 3>& median, FeatureMask mask, double* f);
 
 constexpr FeatureMask kPointFeatureBits = FeatureBit(6) | FeatureBit(7);  // f7, f8
 constexpr FeatureMask kScatterBits = FeatureBits(2, 5) | FeatureBit(8);   // f3-f7, f9

@@ -33,7 +33,7 @@ tessera_add_test(core_tessellation_test
   LABELS core)
 tessera_add_test(core_features_test
   SOURCES features/voxel_features_test.cc features/preprocess_test.cc
-    features/feature_matrix_test.cc
+    features/feature_matrix_test.cc features/point_features_test.cc
   LIBS tessera_core
   LABELS core)
 tessera_add_test(core_boost_test
