@@ -14,6 +14,7 @@ add_executable(tessera
   command_labels.cc
   command_export.cc
   command_features.cc
+  command_features_cache.cc
   command_tessellations.cc
   command_train.cc
   command_detect.cc

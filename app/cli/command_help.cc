@@ -66,6 +66,11 @@ const std::vector<CommandHelp>& CommandTable() {
        "tessera adjudicate --person person_003 --attribute gender --value yes --adjudicator ana"},
       {"features", "the 30 voxel features of Tables I and II in one voxel of a PCD cloud",
        "tessera features person.pcd --voxel -0.3,-0.3,1.0,0.3,0.3,1.3 --json"},
+      {"features-cache", "compute a dataset's feature matrix into the cache, or shard K of N of it",
+       "tessera features-cache --dataset lab.h5 --cache /shared/cache --shard 3/8 --shard-dir "
+       "/shared/shards"},
+      {"merge features-cache", "join the shards of features-cache --shard into the cache file",
+       "tessera merge features-cache --shard-dir /shared/shards --cache /shared/cache"},
       {"tessellations", "the tessellations of the parent volume (Algorithm 1) and their voxels",
        "tessera tessellations --box 0.6,0.6,1.8 --theta 0.1 --json"},
       {"train", "train an attribute classifier (tessellation boosting) on a dataset file",

@@ -27,6 +27,7 @@ void RegisterLabels(CLI::App& app, Context& context);         // labels, conflic
 void RegisterExport(CLI::App& app, Context& context);         // export
 void RegisterDataset(CLI::App& app, Context& context);        // dataset info
 void RegisterFeatures(CLI::App& app, Context& context);       // features
+void RegisterFeaturesCache(CLI::App& app, Context& context);  // features-cache, merge
 void RegisterTessellations(CLI::App& app, Context& context);  // tessellations
 void RegisterTrain(CLI::App& app, Context& context);          // train, classify
 void RegisterEvaluate(CLI::App& app, Context& context);       // evaluate

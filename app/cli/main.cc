@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
   cli::RegisterExport(app, context);
   cli::RegisterDataset(app, context);
   cli::RegisterFeatures(app, context);
+  cli::RegisterFeaturesCache(app, context);
   cli::RegisterTessellations(app, context);
   cli::RegisterTrain(app, context);
   cli::RegisterEvaluate(app, context);

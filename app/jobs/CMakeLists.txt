@@ -34,6 +34,7 @@ add_library(tessera_jobs
   report_tables.cc
   synth_job.cc
   train_detector_job.cc
+  features_cache_job.cc
   train_job.cc
   training.cc
 )

@@ -84,14 +84,27 @@ const FeatureCache& TrainingData::Matrix(bool scaled, ProgressSink& progress,
                                          const std::stop_token& stop) {
   std::optional<FeatureCache>& slot = matrices_[scaled ? 1 : 0];
   if (!slot) {
-    PreprocessOptions preprocessing;
-    preprocessing.scale = scaled;
-    preprocessing.scale_height = options_.scale_height;
-    slot.emplace(FeatureCache::OpenOrBuild(dataset_path_, dataset_, set_, preprocessing,
+    slot.emplace(FeatureCache::OpenOrBuild(dataset_path_, dataset_, set_, Preprocessing(scaled),
                                            {options_.cache_dir, options_.threads, rows_}, progress,
                                            stop));
   }
   return *slot;
+}
+
+std::filesystem::path TrainingData::MatrixShard(bool scaled, CacheShard shard,
+                                                const std::filesystem::path& shard_dir,
+                                                ProgressSink& progress,
+                                                const std::stop_token& stop) {
+  return FeatureCache::BuildShard(dataset_path_, dataset_, set_, Preprocessing(scaled),
+                                  {options_.cache_dir, options_.threads, rows_}, shard, shard_dir,
+                                  progress, stop);
+}
+
+PreprocessOptions TrainingData::Preprocessing(bool scaled) const {
+  PreprocessOptions preprocessing;
+  preprocessing.scale = scaled;
+  preprocessing.scale_height = options_.scale_height;
+  return preprocessing;
 }
 
 const std::string& TrainingData::dataset_hash() {

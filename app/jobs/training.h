@@ -39,6 +39,10 @@ class TrainingData {
   // The feature matrix with or without the z scaling, computed when not cached yet; it holds the
   // rows of `rows()`.
   const FeatureCache& Matrix(bool scaled, ProgressSink& progress, const std::stop_token& stop);
+  // Shard `shard` of that matrix's file, written into `shard_dir` (FeatureCache::BuildShard).
+  std::filesystem::path MatrixShard(bool scaled, CacheShard shard,
+                                    const std::filesystem::path& shard_dir, ProgressSink& progress,
+                                    const std::stop_token& stop);
   const std::string& dataset_hash();  // content hash, computed once
 
   // The protocol's view of the samples (person, subject, sequence, frame, distance).
@@ -57,6 +61,8 @@ class TrainingData {
   Options options_;
   DatasetReader dataset_;
   TessellationSet set_;
+  PreprocessOptions Preprocessing(bool scaled) const;
+
   std::optional<FeatureCache> matrices_[2];
   std::string hash_;
   std::vector<EvalSample> eval_samples_;

@@ -16,10 +16,14 @@
 #include <charconv>
 #include <condition_variable>
 #include <cstring>
+#include <deque>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -338,7 +342,10 @@ void ComputeRows(const BuildInputs& in, int fd, uint64_t data_offset, const fs::
   });
 }
 
-void WriteCacheFile(const fs::path& temp, const Expected& e, const BuildInputs& in) {
+// Writes the file of `e` under a temporary name, its rows by write_rows(fd, data offset), and
+// renames it when complete (docs/feature_cache.md, Opening and building).
+using RowWriter = std::function<void(int fd, uint64_t data_offset)>;
+void WriteCacheFile(const fs::path& temp, const Expected& e, const RowWriter& write_rows) {
   Fd fd(::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644));
   if (fd.get() < 0) {
     throw InputError(temp.parent_path(),
@@ -347,17 +354,17 @@ void WriteCacheFile(const fs::path& temp, const Expected& e, const BuildInputs& 
   Reserve(fd.get(), e.Bytes(), e.path);
   const std::string header = EncodeHeader(e.key, e.rows, e.columns);
   WriteAt(fd.get(), header.data(), header.size(), 0, e.path);
-  ComputeRows(in, fd.get(), DataOffset(e.key), e.path);
+  write_rows(fd.get(), DataOffset(e.key));
   if (::fdatasync(fd.get()) != 0 || ::close(fd.Release()) != 0) {
     throw InputError(e.path, "cannot write the feature cache: " + ErrnoText(errno));
   }
 }
 
-void Build(const Expected& e, const BuildInputs& in) {
+void WriteAndRename(const Expected& e, const RowWriter& write_rows) {
   RemoveStaleTemporaries(e.path);
   const fs::path temp = TemporarySibling(e.path, "partial");
   try {
-    WriteCacheFile(temp, e, in);
+    WriteCacheFile(temp, e, write_rows);
     if (::rename(temp.c_str(), e.path.c_str()) != 0) {
       throw InputError(e.path, "cannot rename the finished feature cache: " + ErrnoText(errno));
     }
@@ -365,6 +372,11 @@ void Build(const Expected& e, const BuildInputs& in) {
     ::unlink(temp.c_str());
     throw;
   }
+}
+
+void Build(const Expected& e, const BuildInputs& in) {
+  WriteAndRename(e,
+                 [&](int fd, uint64_t data_offset) { ComputeRows(in, fd, data_offset, e.path); });
 }
 
 // Whether the folder was created now (and so is removed again if the first build fails).
@@ -378,13 +390,12 @@ bool MakeCacheFolder(const fs::path& folder) {
 
 }  // namespace
 
-FeatureCache FeatureCache::OpenOrBuild(const fs::path& dataset_path, const DatasetReader& dataset,
-                                       const TessellationSet& set,
-                                       const PreprocessOptions& preprocessing,
-                                       const Options& options, ProgressSink& progress,
-                                       const std::stop_token& stop) {
+namespace {
+
+// The ascending dataset rows of `options` (all when none are given), checked.
+std::vector<uint32_t> SelectedRows(const DatasetReader& dataset,
+                                   const FeatureCache::Options& options) {
   if (options.threads < 0) throw std::invalid_argument("FeatureCache: threads must be >= 0");
-  const bool created_folder = MakeCacheFolder(options.cache_dir);
   std::vector<uint32_t> samples = options.samples;
   if (samples.empty()) {
     samples.resize(dataset.size());
@@ -395,9 +406,174 @@ FeatureCache FeatureCache::OpenOrBuild(const fs::path& dataset_path, const Datas
       (!samples.empty() && samples.back() >= dataset.size())) {
     throw std::invalid_argument("FeatureCache: the samples must be ascending dataset rows");
   }
+  return samples;
+}
+
+std::string KeyHash(const std::string& key) { return Hex(Fnv1a(key), 16); }
+
+// Decimal digits only, the whole text.
+bool ParseCount(std::string_view text, uint32_t& out) {
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), out);
+  return error == std::errc() && end == text.data() + text.size() && !text.empty();
+}
+
+// What a shard's header adds to the key of the whole file.
+std::string ShardKeyLine(CacheShard shard, uint64_t first, uint64_t end, uint64_t total) {
+  return "shard " + std::to_string(shard.index) + " of " + std::to_string(shard.count) + ", rows " +
+         std::to_string(first) + "-" + std::to_string(end) + " of " + std::to_string(total) + "\n";
+}
+uint64_t ShardStart(CacheShard shard, uint64_t total, uint32_t index) {
+  return total * index / shard.count;
+}
+
+std::string ShardName(const std::string& hash, uint32_t index, uint32_t count) {
+  return "features-" + hash + ".shard-" + std::to_string(index) + "-of-" + std::to_string(count) +
+         ".f32cache";
+}
+
+// A shard file's name taken apart: features-<16 hex>.shard-<K>-of-<N>.f32cache.
+struct ShardFile {
+  fs::path path;
+  std::string hash;
+  uint32_t index = 0, count = 0;
+};
+std::optional<ShardFile> ParseShardName(const fs::path& path) {
+  const std::string name = path.filename().string();
+  const std::string prefix = "features-", middle = ".shard-", of = "-of-", suffix = ".f32cache";
+  if (name.size() < prefix.size() + 16 + middle.size() + suffix.size() ||
+      name.compare(0, prefix.size(), prefix) != 0 ||
+      name.compare(prefix.size() + 16, middle.size(), middle) != 0 ||
+      name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) {
+    return std::nullopt;
+  }
+  const std::string numbers =
+      name.substr(prefix.size() + 16 + middle.size(),
+                  name.size() - suffix.size() - prefix.size() - 16 - middle.size());
+  const size_t at = numbers.find(of);
+  if (at == std::string::npos) return std::nullopt;
+  ShardFile f{path, name.substr(prefix.size(), 16), 0, 0};
+  if (!ParseCount(std::string_view(numbers).substr(0, at), f.index) ||
+      !ParseCount(std::string_view(numbers).substr(at + of.size()), f.count) ||
+      f.index >= f.count) {
+    return std::nullopt;
+  }
+  return f;
+}
+
+// The header of a complete cache or shard file; InputError naming it otherwise.
+struct FileHeader {
+  std::string key;
+  uint64_t rows = 0, columns = 0, data_offset = 0;
+};
+uint64_t GetU64(const unsigned char* p) {
+  uint64_t v = 0;
+  for (int i = 7; i >= 0; --i) v = v << 8 | p[i];
+  return v;
+}
+FileHeader ReadCompleteHeader(int fd, const fs::path& path) {
+  unsigned char fixed[kFixedHeaderBytes];
+  if (!ReadAt(fd, fixed, sizeof fixed, 0) || std::memcmp(fixed, kMagic, sizeof kMagic) != 0 ||
+      GetU64(fixed + 8) != kLayoutVersion) {
+    throw InputError(path,
+                     "is not a feature cache shard of layout " + std::to_string(kLayoutVersion));
+  }
+  FileHeader h;
+  h.data_offset = GetU64(fixed + 16);
+  h.rows = GetU64(fixed + 24);
+  h.columns = GetU64(fixed + 32);
+  const uint64_t key_bytes = GetU64(fixed + 40);
+  constexpr uint64_t kLargestKey = uint64_t{1} << 20;
+  if (key_bytes > kLargestKey || h.columns == 0 || h.columns > (uint64_t{1} << 32) ||
+      h.rows > (uint64_t{1} << 32)) {
+    throw InputError(path, "has a feature cache header out of range");
+  }
+  h.key.resize(key_bytes);
+  if (!ReadAt(fd, h.key.data(), key_bytes, kFixedHeaderBytes) ||
+      h.data_offset != DataOffset(h.key)) {
+    throw InputError(path, "has a feature cache header out of range");
+  }
+  struct stat info {};
+  const uint64_t bytes = h.data_offset + h.rows * h.columns * sizeof(float);
+  if (::fstat(fd, &info) != 0 || static_cast<uint64_t>(info.st_size) != bytes) {
+    throw InputError(path, "is incomplete: " + std::to_string(info.st_size) + " bytes of " +
+                               std::to_string(bytes));
+  }
+  return h;
+}
+
+// Every shard of the one run in `folder`, by index; InputError for none, for shards of several
+// runs, or for a missing one.
+std::vector<ShardFile> ShardsOfOneRun(const fs::path& folder) {
+  std::error_code ec;
+  std::map<std::pair<std::string, uint32_t>, std::map<uint32_t, ShardFile>> runs;
+  for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec)) {
+    if (const std::optional<ShardFile> f = ParseShardName(entry.path())) {
+      runs[{f->hash, f->count}][f->index] = *f;
+    }
+  }
+  if (ec) throw InputError(folder, "cannot list the shard folder: " + ec.message());
+  if (runs.empty()) throw InputError(folder, "holds no feature cache shards");
+  if (runs.size() > 1) {
+    std::string list;
+    for (const auto& [run, files] : runs) {
+      list += (list.empty() ? "" : ", ") + std::string("features-") + run.first + " (" +
+              std::to_string(files.size()) + " of " + std::to_string(run.second) + " shards)";
+    }
+    throw InputError(folder, "holds the shards of " + std::to_string(runs.size()) +
+                                 " different runs: " + list + "; keep one run's");
+  }
+  const auto& [run, files] = *runs.begin();
+  std::vector<ShardFile> shards;
+  for (uint32_t k = 0; k < run.second; ++k) {
+    const auto it = files.find(k);
+    if (it == files.end()) {
+      throw InputError(folder / ShardName(run.first, k, run.second),
+                       "is missing: shard " + std::to_string(k) + " of " +
+                           std::to_string(run.second) + " has not finished (run it again)");
+    }
+    shards.push_back(it->second);
+  }
+  return shards;
+}
+
+void CopyRows(int from, const fs::path& from_path, uint64_t from_offset, int to,
+              const fs::path& to_path, uint64_t to_offset, uint64_t bytes) {
+  constexpr uint64_t kBlock = uint64_t{16} << 20;
+  std::vector<char> block(static_cast<size_t>(std::min(bytes, kBlock)));
+  for (uint64_t done = 0; done < bytes;) {
+    const size_t n = static_cast<size_t>(std::min(kBlock, bytes - done));
+    if (!ReadAt(from, block.data(), n, from_offset + done)) {
+      throw InputError(from_path, "cannot read: " + ErrnoText(errno));
+    }
+    WriteAt(to, block.data(), n, to_offset + done, to_path);
+    done += n;
+  }
+}
+
+}  // namespace
+
+CacheShard ParseCacheShard(const std::string& option, const std::string& text) {
+  const size_t slash = text.find('/');
+  CacheShard shard;
+  if (slash == std::string::npos ||
+      !ParseCount(std::string_view(text).substr(0, slash), shard.index) ||
+      !ParseCount(std::string_view(text).substr(slash + 1), shard.count) || shard.count == 0 ||
+      shard.index >= shard.count) {
+    throw InputError(option, "'" + text + "' is not K/N with 0 <= K < N");
+  }
+  return shard;
+}
+
+FeatureCache FeatureCache::OpenOrBuild(const fs::path& dataset_path, const DatasetReader& dataset,
+                                       const TessellationSet& set,
+                                       const PreprocessOptions& preprocessing,
+                                       const Options& options, ProgressSink& progress,
+                                       const std::stop_token& stop) {
+  const std::vector<uint32_t> samples = SelectedRows(dataset, options);
+  const bool created_folder = MakeCacheFolder(options.cache_dir);
   Expected e;
   e.key = CacheKey(FileContentHash(dataset_path), set, preprocessing, options.samples);
-  e.path = options.cache_dir / ("features-" + Hex(Fnv1a(e.key), 16) + ".f32cache");
+  e.path = options.cache_dir / ("features-" + KeyHash(e.key) + ".f32cache");
   e.rows = samples.size();
   e.columns = FeatureColumnCount(set);
   FeatureCache cache;
@@ -419,6 +595,85 @@ FeatureCache FeatureCache::OpenOrBuild(const fs::path& dataset_path, const Datas
   for (size_t k = 0; k < samples.size(); ++k)
     cache.impl_->slot[samples[k]] = static_cast<int64_t>(k);
   return cache;
+}
+
+fs::path FeatureCache::BuildShard(const fs::path& dataset_path, const DatasetReader& dataset,
+                                  const TessellationSet& set,
+                                  const PreprocessOptions& preprocessing, const Options& options,
+                                  CacheShard shard, const fs::path& shard_dir,
+                                  ProgressSink& progress, const std::stop_token& stop) {
+  const std::vector<uint32_t> samples = SelectedRows(dataset, options);
+  MakeCacheFolder(shard_dir);
+  const std::string key =
+      CacheKey(FileContentHash(dataset_path), set, preprocessing, options.samples);
+  const uint64_t total = samples.size();
+  const uint64_t first = ShardStart(shard, total, shard.index);
+  const uint64_t end = ShardStart(shard, total, shard.index + 1);
+  Expected e;
+  e.key = key + ShardKeyLine(shard, first, end, total);
+  e.path = shard_dir / ShardName(KeyHash(key), shard.index, shard.count);
+  e.rows = end - first;
+  e.columns = FeatureColumnCount(set);
+  const Fd existing(::open(e.path.c_str(), O_RDONLY | O_CLOEXEC));
+  if (existing.get() >= 0 && HeaderMatches(existing.get(), e)) return e.path;
+  const std::vector<uint32_t> slice(samples.begin() + static_cast<std::ptrdiff_t>(first),
+                                    samples.begin() + static_cast<std::ptrdiff_t>(end));
+  Build(e, {dataset, slice, set, preprocessing, options.threads, progress, stop});
+  return e.path;
+}
+
+fs::path FeatureCache::MergeShards(const fs::path& shard_dir, const fs::path& cache_dir) {
+  const std::vector<ShardFile> shards = ShardsOfOneRun(shard_dir);
+  const auto count = static_cast<uint32_t>(shards.size());
+  std::deque<Fd> files;  // Fd does not move
+  std::vector<FileHeader> headers;
+  std::string key;  // of the whole file
+  uint64_t total = 0;
+  for (const ShardFile& f : shards) {
+    files.emplace_back(::open(f.path.c_str(), O_RDONLY | O_CLOEXEC));
+    if (files.back().get() < 0) throw InputError(f.path, "cannot open: " + ErrnoText(errno));
+    FileHeader h = ReadCompleteHeader(files.back().get(), f.path);
+    const size_t line = h.key.size() < 2 ? std::string::npos : h.key.rfind('\n', h.key.size() - 2);
+    if (line == std::string::npos || h.key.compare(line + 1, 6, "shard ") != 0) {
+      throw InputError(f.path, "is a feature cache, not a shard of one");
+    }
+    const std::string_view common(h.key.data(), line + 1);
+    if (f.index == 0) {
+      key = std::string(common);
+      const std::string_view last = std::string_view(h.key).substr(line + 1);
+      const size_t of = last.rfind(" of ");
+      const std::string_view number = last.substr(of + 4, last.size() - of - 5);
+      std::from_chars(number.data(), number.data() + number.size(), total);
+    }
+    const CacheShard shard{f.index, count};
+    const uint64_t first = ShardStart(shard, total, f.index);
+    const uint64_t end = ShardStart(shard, total, f.index + 1);
+    const bool same_columns = headers.empty() || h.columns == headers.front().columns;
+    if (common != key || KeyHash(key) != f.hash ||
+        h.key.substr(line + 1) != ShardKeyLine(shard, first, end, total) || h.rows != end - first ||
+        !same_columns) {
+      throw InputError(f.path, "is not shard " + std::to_string(f.index) + " of " +
+                                   std::to_string(count) +
+                                   " of the run its name says (other options, another dataset, "
+                                   "or renamed)");
+    }
+    headers.push_back(std::move(h));
+  }
+  MakeCacheFolder(cache_dir);
+  Expected e;
+  e.key = key;
+  e.path = cache_dir / ("features-" + KeyHash(key) + ".f32cache");
+  e.rows = total;
+  e.columns = headers.front().columns;
+  const uint64_t row_bytes = e.columns * sizeof(float);
+  WriteAndRename(e, [&](int out, uint64_t data_offset) {
+    for (size_t k = 0; k < shards.size(); ++k) {
+      const uint64_t first = ShardStart({shards[k].index, count}, total, shards[k].index);
+      CopyRows(files[k].get(), shards[k].path, headers[k].data_offset, out, e.path,
+               data_offset + first * row_bytes, headers[k].rows * row_bytes);
+    }
+  });
+  return e.path;
 }
 
 FeatureCache::FeatureCache() : impl_(std::make_unique<Impl>()) {}

@@ -72,6 +72,13 @@ add_test(NAME random_label_lies_in_the_binomial_band_on_the_demo_set
 set_tests_properties(random_label_lies_in_the_binomial_band_on_the_demo_set PROPERTIES
                      LABELS "app;slow" TIMEOUT 1200)
 
+# Issue 17: the feature cache computed as shards and merged equals the unsharded file.
+add_test(NAME feature_cache_shards_merge_to_the_unsharded_file
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_feature_cache_shards.sh $<TARGET_FILE:tessera>
+                 ${TESSERA_TINY_PROJECT_DIR}/tiny.h5 ${CMAKE_BINARY_DIR}/test_data/cache_shards)
+set_tests_properties(feature_cache_shards_merge_to_the_unsharded_file PROPERTIES
+                     LABELS app FIXTURES_REQUIRED tiny_project TIMEOUT 600)
+
 # The detector: train-detector, detect and evaluate-detector on a small generated home set.
 set(TESSERA_DETECT_PROJECT_DIR ${CMAKE_BINARY_DIR}/test_data/detect_project)
 add_test(NAME detect_project_fixture
