@@ -10,6 +10,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev libboost-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth python3-numpy python3-h5py
+  slurm-wlm munge  # sharded jobs on a cluster; a one-node Slurm for its test (docs/scaling.md)
 )
 # `install-deps.sh sanitize`: also clang-16 with libFuzzer, for the sanitize preset (Debian's
 # clang-14 cannot compile the tree).

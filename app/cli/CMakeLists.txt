@@ -22,6 +22,7 @@ add_executable(tessera
   command_evaluate_detector.cc
   command_report.cc
   command_help.cc
+  command_merge.cc
 )
 add_dependencies(tessera tessera_git_commit)
 target_include_directories(tessera PRIVATE ${CMAKE_SOURCE_DIR} ${TESSERA_GENERATED_DIR})

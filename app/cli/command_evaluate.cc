@@ -9,6 +9,7 @@
 #include "app/cli/commands.h"
 #include "app/cli/job_options_cli.h"
 #include "app/jobs/evaluate_job.h"
+#include "app/jobs/evaluate_shards.h"
 #include "core/util/error.h"
 
 namespace tessera::cli {
@@ -20,6 +21,21 @@ void RegisterEvaluate(CLI::App& app, Context& context) {
   auto args = std::make_shared<DescribedCommand<EvaluateOptions>>(*cmd, &DescribeEvaluateOptions);
   cmd->callback([&context, args] {
     EvaluateOptions options = args->Parsed();
+    if (!options.shard.empty()) {  // a shard reads no project
+      const EvaluateShardResult shard = [&] {
+        TerminalProgress progress(context);
+        return RunEvaluateShard(options, progress, context.stop.get_token());
+      }();
+      if (context.json) {
+        PrintJson({{"file", shard.file.string()},
+                   {"items", shard.items},
+                   {"total_items", shard.total_items},
+                   {"seconds", shard.seconds}});
+      } else {
+        std::cout << shard.file.string() << "\n";
+      }
+      return;
+    }
     options.project = context.ProjectPath();
     const EvaluateResult result = [&] {
       TerminalProgress progress(context);

@@ -1,5 +1,4 @@
-// features-cache (a feature matrix computed ahead, whole or as one shard) and merge (shards
-// joined into the file one machine would have written).
+// features-cache: a feature matrix computed ahead, whole or as one shard.
 #include <cstdio>
 #include <memory>
 
@@ -32,15 +31,6 @@ void RegisterFeaturesCache(CLI::App& app, Context& context) {
       std::printf("%s\n", result.file.c_str());
     }
   });
-
-  auto* merge = app.add_subcommand("merge", "join the shards of a sharded job");
-  merge->require_subcommand(1);
-  auto* features = merge->add_subcommand(
-      "features-cache", "join the shards of features-cache --shard into the cache file");
-  auto merge_args = std::make_shared<DescribedCommand<MergeFeaturesCacheOptions>>(
-      *features, &DescribeMergeFeaturesCacheOptions);
-  features->callback(
-      [merge_args] { std::printf("%s\n", RunMergeFeaturesCache(merge_args->Parsed()).c_str()); });
 }
 
 }  // namespace tessera::cli

@@ -27,7 +27,8 @@ void RegisterLabels(CLI::App& app, Context& context);         // labels, conflic
 void RegisterExport(CLI::App& app, Context& context);         // export
 void RegisterDataset(CLI::App& app, Context& context);        // dataset info
 void RegisterFeatures(CLI::App& app, Context& context);       // features
-void RegisterFeaturesCache(CLI::App& app, Context& context);  // features-cache, merge
+void RegisterFeaturesCache(CLI::App& app, Context& context);  // features-cache
+void RegisterMergeCommands(CLI::App& app, Context& context);  // merge features-cache|evaluate
 void RegisterTessellations(CLI::App& app, Context& context);  // tessellations
 void RegisterTrain(CLI::App& app, Context& context);          // train, classify
 void RegisterEvaluate(CLI::App& app, Context& context);       // evaluate

@@ -71,6 +71,7 @@ int main(int argc, char** argv) {
   cli::RegisterTessellations(app, context);
   cli::RegisterTrain(app, context);
   cli::RegisterEvaluate(app, context);
+  cli::RegisterMergeCommands(app, context);
   cli::RegisterReport(app, context);
   cli::RegisterDetection(app, context);
   cli::RegisterHelp(app, context);

@@ -14,6 +14,7 @@ add_library(tessera_jobs
   evaluate_job.cc
   evaluate_results.cc
   evaluate_rounds.cc
+  evaluate_shards.cc
   evaluate_splits.cc
   export_samples.cc
   job_options.cc

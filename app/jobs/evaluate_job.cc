@@ -4,18 +4,20 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "app/jobs/box_options.h"
+#include "app/jobs/evaluate_plan.h"
 #include "app/jobs/evaluate_results.h"
 #include "app/jobs/evaluate_rounds.h"
 #include "app/jobs/evaluate_splits.h"
 #include "core/util/error.h"
 #include "io/db/project_database.h"
+#include "io/files/shard_files.h"
 
 namespace tessera {
-namespace {
 
 using nlohmann::json;
 
@@ -32,15 +34,17 @@ std::string DefaultExperimentName() {
   return "evaluate-" + stamp;
 }
 
-void RequireNewName(const EvaluateOptions& options, const std::string& name) {
-  const ProjectDatabase db = ProjectDatabase::Open(options.project, ProjectDatabase::Access::kRead);
+void RequireNewName(const std::filesystem::path& project, const std::string& name) {
+  const ProjectDatabase db = ProjectDatabase::Open(project, ProjectDatabase::Access::kRead);
   for (const ExperimentRow& e : db.Experiments()) {
     if (e.name == name) {
-      throw InputError(options.project, "there is already an experiment named '" + name +
-                                            "'; choose another --name");
+      throw InputError(
+          project, "there is already an experiment named '" + name + "'; choose another --name");
     }
   }
 }
+
+namespace {
 
 // Every row some list names: the rows the feature matrix and the HOG descriptors need.
 std::vector<uint32_t> ListedRows(const std::vector<SplitRound>& splits) {
@@ -127,6 +131,11 @@ void DescribeEvaluateOptions(EvaluateOptions& o, JobOptions& out) {
   out.Path("--cache", o.data.cache_dir,
            "feature cache folder (default $XDG_CACHE_HOME/tessera/features)");
   out.Threads(o.data.threads, o.learner.boost.threads, "threads (0: one per core)");
+  out.Text("--shard", o.shard,
+           "run only shard K of N (0-based K) into --shard-dir, without the project; "
+           "`tessera merge evaluate` joins them");
+  out.Path("--shard-dir", o.shard_dir, "where shards are written (shared by all of them)",
+           OptionKind::kOutputPath);
 }
 
 JobRun MakeEvaluateJob(const std::filesystem::path& project) {
@@ -207,70 +216,98 @@ void EvaluateOptions::Check() const {
   protocol.Check();
   learner.Check();
   data.box.Check();
+  if (!shard.empty()) {
+    ParseShard("--shard", shard);
+    if (shard_dir.empty()) throw InputError("--shard", "needs --shard-dir, where shards are kept");
+  } else if (!shard_dir.empty()) {
+    throw InputError("--shard-dir", "is for shards only: give --shard K/N too");
+  }
 }
 
-EvaluateResult RunEvaluate(const EvaluateOptions& options, ProgressSink& progress,
-                           const std::stop_token& stop) {
+void CheckEvaluateOptions(const EvaluateOptions& options) {
   try {
     options.Check();
   } catch (const std::invalid_argument& e) {
     throw InputError("options", e.what());
   }
-  const auto start = std::chrono::steady_clock::now();
-  const bool listed = !options.splits.empty();
-  EvaluateResult result;
-  result.name = options.name.empty() ? DefaultExperimentName() : options.name;
-  RequireNewName(options, result.name);
-  const std::vector<SrlSplitPair> pairs =
-      listed ? ReadSrlSplitFolder(options.splits) : std::vector<SrlSplitPair>{};
+}
 
+std::unique_ptr<TrainingData> OpenEvaluationData(const EvaluateOptions& options) {
   TrainingData::Options data_options = options.data;
   data_options.frame_step = options.protocol.frame_step;
-  TrainingData data(options.dataset, data_options);
+  return std::make_unique<TrainingData>(options.dataset, data_options);
+}
+
+EvaluatePlan PlanEvaluation(const EvaluateOptions& options, TrainingData& data) {
+  const bool listed = !options.splits.empty();
+  const std::vector<SrlSplitPair> pairs =
+      listed ? ReadSrlSplitFolder(options.splits) : std::vector<SrlSplitPair>{};
   const DatasetContents& contents = data.dataset().contents();
-  std::vector<std::string> attributes =
+  EvaluatePlan plan;
+  plan.attributes =
       listed ? SplitAttributes(pairs, contents, options.attributes, options.splits, options.dataset)
              : options.attributes;
-  if (attributes.empty()) attributes = contents.header.attributes;
-  std::vector<AttributeRun> runs;
-  for (const std::string& a : attributes) {
+  if (plan.attributes.empty()) plan.attributes = contents.header.attributes;
+  for (const std::string& a : plan.attributes) {
     AttributeRun run;
     run.attribute = a;
     run.labels = &data.Labels(a);
-    runs.push_back(std::move(run));
+    plan.runs.push_back(std::move(run));
   }
-  const std::vector<SplitRound> splits =
-      listed ? MatchSplitPairs(pairs, attributes, contents, data.eval_samples(), options.dataset)
-             : std::vector<SplitRound>{};
-  if (listed) data.SelectRows(ListedRows(splits));  // the lists are subsampled already
-  std::vector<std::vector<EvalRound>> rounds;
-  for (AttributeRun& run : runs) {
+  plan.splits = listed ? MatchSplitPairs(pairs, plan.attributes, contents, data.eval_samples(),
+                                         options.dataset)
+                       : std::vector<SplitRound>{};
+  if (listed) data.SelectRows(ListedRows(plan.splits));  // the lists are subsampled already
+  for (AttributeRun& run : plan.runs) {
     if (listed) {
-      rounds.push_back(ListedRounds(splits, run.attribute));
+      plan.rounds.push_back(ListedRounds(plan.splits, run.attribute));
     } else {
       run.left_out = KeepLabelled(data.rows(), *run.labels);
-      rounds.push_back(RandomRounds(options, data, data.rows(), run));
+      plan.rounds.push_back(RandomRounds(options, data, data.rows(), run));
     }
   }
-  result.warnings = SplitWarnings(splits);
+  plan.warnings = SplitWarnings(plan.splits);
+  plan.cells = GridCells(options.grid);
+  return plan;
+}
 
-  const std::vector<EvalCell> cells = GridCells(options.grid);
-  std::vector<PredictionRow> predictions;
-  Evaluation evaluation(options, data, progress, stop);
-  evaluation.Run(cells, runs, rounds, data.rows(), predictions);
-
+EvaluateResult StoreExperiment(const EvaluateOptions& options, const std::string& name,
+                               const EvaluatePlan& plan, TrainingData& data, bool hog_available,
+                               const std::vector<PredictionRow>& predictions) {
+  EvaluateResult result;
+  result.name = name;
+  result.warnings = plan.warnings;
   result.results_json =
-      ResultsJson({options, cells, runs, data, evaluation.hog_available(), splits, result.warnings})
+      ResultsJson({options, plan.cells, plan.runs, data, hog_available, plan.splits, plan.warnings})
           .dump();
   ExperimentRow row;
-  row.name = result.name;
+  row.name = name;
   row.kind = "evaluate";
   row.dataset_file = std::filesystem::absolute(options.dataset).string();
-  row.options_json = OptionsJson(options, attributes, data);
+  row.options_json = OptionsJson(options, plan.attributes, data);
   row.results_json = result.results_json;
   ProjectDatabase db = ProjectDatabase::Open(options.project, ProjectDatabase::Access::kWrite);
   result.experiment_id = db.AddExperiment(row, predictions);
   result.predictions = static_cast<int64_t>(predictions.size());
+  return result;
+}
+
+EvaluateResult RunEvaluate(const EvaluateOptions& options, ProgressSink& progress,
+                           const std::stop_token& stop) {
+  CheckEvaluateOptions(options);
+  if (!options.shard.empty()) {
+    throw std::logic_error("RunEvaluate with --shard: RunEvaluateShard runs shards");
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const std::string name = options.name.empty() ? DefaultExperimentName() : options.name;
+  RequireNewName(options.project, name);
+  const std::unique_ptr<TrainingData> data = OpenEvaluationData(options);
+  EvaluatePlan plan = PlanEvaluation(options, *data);
+  std::vector<PredictionRow> predictions;
+  Evaluation evaluation(options, *data, plan.cells, progress, stop);
+  evaluation.Run(plan.runs, plan.rounds, data->rows(), predictions);
+  EvaluateResult result =
+      StoreExperiment(options, name, plan, *data, evaluation.hog_available(), predictions);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

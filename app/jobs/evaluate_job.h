@@ -42,6 +42,9 @@ struct EvaluateOptions {
   // The official SRL split lists (docs/evaluation.md, Official split lists): each pair of lists
   // is one round of its category on its subset, in place of random sub-sampling. Empty: none.
   std::filesystem::path splits;
+  // --shard K/N with --shard-dir: only the items of shard K (app/jobs/evaluate_shards.h).
+  std::string shard;
+  std::filesystem::path shard_dir;
   void Check() const;  // throws std::invalid_argument, or InputError naming the option
 };
 

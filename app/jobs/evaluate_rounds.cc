@@ -109,37 +109,73 @@ std::vector<Evaluation::Training> Evaluation::TrainingsOf(const std::vector<Eval
   return trainings;
 }
 
-void Evaluation::Run(const std::vector<EvalCell>& cells, std::vector<AttributeRun>& runs,
+namespace {
+
+bool Applies(const EvalRound& round, Subset training_subset) {
+  return !round.subset || *round.subset == training_subset;
+}
+
+}  // namespace
+
+std::vector<EvalItem> Evaluation::Items(const std::vector<std::vector<EvalRound>>& rounds) const {
+  std::vector<EvalItem> items;
+  for (size_t i = 0; i < rounds.size(); ++i) {
+    for (size_t r = 0; r < rounds[i].size(); ++r) {
+      for (size_t t = 0; t < trainings_.size(); ++t) {
+        if (Applies(rounds[i][r], trainings_[t].subset)) items.push_back({i, r, t});
+      }
+    }
+  }
+  return items;
+}
+
+std::vector<uint32_t> Evaluation::HogRows(const std::vector<EvalItem>& items,
+                                          const std::vector<std::vector<EvalRound>>& rounds) const {
+  std::vector<uint32_t> rows;
+  for (const EvalItem& item : items) {
+    if (trainings_[item.training].method != "hog") continue;
+    const EvalRound& round = rounds[item.run][item.round];
+    rows.insert(rows.end(), round.train.begin(), round.train.end());
+    rows.insert(rows.end(), round.test.begin(), round.test.end());
+  }
+  std::sort(rows.begin(), rows.end());
+  rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+  return rows;
+}
+
+void Evaluation::Prepare(const std::vector<EvalItem>& items,
+                         const std::vector<uint32_t>& hog_rows) {
+  std::vector<bool> used(trainings_.size(), false);
+  for (const EvalItem& item : items) used[item.training] = true;
+  bool hog = false;
+  for (size_t t = 0; t < trainings_.size(); ++t) {
+    if (!used[t]) continue;
+    if (trainings_[t].method == "ours") {
+      data_.Matrix(FeatureSetNamed(trainings_[t].features).scaled, progress_, stop_);
+    } else if (trainings_[t].method == "hog") {
+      hog = true;
+    }
+  }
+  if (hog) hog_ = ComputeHogTable(data_.dataset(), hog_rows, progress_, stop_);
+}
+
+void Evaluation::RunItem(const EvalItem& item, const std::vector<std::vector<EvalRound>>& rounds,
+                         AttributeRun& run, std::vector<PredictionRow>& predictions) {
+  ThrowIfStopped(stop_);
+  RunTraining(run, rounds[item.run][item.round], trainings_[item.training], predictions);
+}
+
+void Evaluation::Run(std::vector<AttributeRun>& runs,
                      const std::vector<std::vector<EvalRound>>& rounds,
                      const std::vector<uint32_t>& hog_rows,
                      std::vector<PredictionRow>& predictions) {
-  const std::vector<Training> trainings = TrainingsOf(cells);
-  for (const Training& t : trainings) {
-    if (t.method == "ours") data_.Matrix(FeatureSetNamed(t.features).scaled, progress_, stop_);
-  }
-  if (std::any_of(trainings.begin(), trainings.end(),
-                  [](const Training& t) { return t.method == "hog"; })) {
-    hog_ = ComputeHogTable(data_.dataset(), hog_rows, progress_, stop_);
-  }
-  auto applies = [](const EvalRound& round, const Training& training) {
-    return !round.subset || *round.subset == training.subset;
-  };
-  int64_t total = 0, done = 0;
-  for (const std::vector<EvalRound>& list : rounds) {
-    for (const EvalRound& round : list) {
-      total += std::count_if(trainings.begin(), trainings.end(),
-                             [&](const Training& t) { return applies(round, t); });
-    }
-  }
-  for (size_t i = 0; i < runs.size(); ++i) {
-    for (const EvalRound& round : rounds[i]) {
-      for (const Training& training : trainings) {
-        if (!applies(round, training)) continue;
-        progress_.Report("evaluating", done++, total);
-        ThrowIfStopped(stop_);
-        RunTraining(runs[i], round, training, predictions);
-      }
-    }
+  const std::vector<EvalItem> items = Items(rounds);
+  Prepare(items, hog_rows);
+  const auto total = static_cast<int64_t>(items.size());
+  for (int64_t done = 0; done < total; ++done) {
+    progress_.Report("evaluating", done, total);
+    const EvalItem& item = items[static_cast<size_t>(done)];
+    RunItem(item, rounds, runs[item.run], predictions);
   }
   progress_.Report("evaluating", total, total);
 }

@@ -35,18 +35,37 @@ std::vector<EvalRound> RandomRounds(const EvaluateOptions& options, const Traini
 std::vector<EvalRound> ListedRounds(const std::vector<SplitRound>& splits,
                                     const std::string& attribute);
 
+// One model to train and score: of attribute runs[run], its round rounds[run][round], the
+// training `training` of the grid (the cells sharing one model, e.g. seq1-4 and far).
+struct EvalItem {
+  size_t run = 0, round = 0, training = 0;
+};
+
 // Trains and scores every cell of every round; results go to the runs, test frames to
-// `predictions`.
+// `predictions`. `rounds[i]` are the rounds of `runs[i]`.
 class Evaluation {
  public:
-  Evaluation(const EvaluateOptions& options, TrainingData& data, ProgressSink& progress,
-             const std::stop_token& stop)
-      : options_(options), data_(data), progress_(progress), stop_(stop) {}
+  Evaluation(const EvaluateOptions& options, TrainingData& data, const std::vector<EvalCell>& cells,
+             ProgressSink& progress, const std::stop_token& stop)
+      : options_(options),
+        data_(data),
+        trainings_(TrainingsOf(cells)),
+        progress_(progress),
+        stop_(stop) {}
 
-  // `rounds[i]` are the rounds of `runs[i]`; `hog_rows` the rows HOG descriptors are needed for.
-  void Run(const std::vector<EvalCell>& cells, std::vector<AttributeRun>& runs,
-           const std::vector<std::vector<EvalRound>>& rounds, const std::vector<uint32_t>& hog_rows,
-           std::vector<PredictionRow>& predictions);
+  // Every item, in the order Run takes them (attribute, round, training).
+  std::vector<EvalItem> Items(const std::vector<std::vector<EvalRound>>& rounds) const;
+  // The feature matrices the items' trainings read, and the HOG descriptors of `hog_rows`.
+  void Prepare(const std::vector<EvalItem>& items, const std::vector<uint32_t>& hog_rows);
+  // The rows a HOG table must hold for `items`.
+  std::vector<uint32_t> HogRows(const std::vector<EvalItem>& items,
+                                const std::vector<std::vector<EvalRound>>& rounds) const;
+  // Trains and scores one item into `run` (the item's attribute) and `predictions`.
+  void RunItem(const EvalItem& item, const std::vector<std::vector<EvalRound>>& rounds,
+               AttributeRun& run, std::vector<PredictionRow>& predictions);
+  // Prepare and RunItem for every item, reporting progress.
+  void Run(std::vector<AttributeRun>& runs, const std::vector<std::vector<EvalRound>>& rounds,
+           const std::vector<uint32_t>& hog_rows, std::vector<PredictionRow>& predictions);
 
   bool hog_available() const { return hog_.available; }
 
@@ -76,6 +95,7 @@ class Evaluation {
 
   const EvaluateOptions& options_;
   TrainingData& data_;
+  std::vector<Training> trainings_;
   ProgressSink& progress_;
   const std::stop_token& stop_;
   HogTable hog_;

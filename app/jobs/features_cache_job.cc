@@ -16,7 +16,7 @@ void FeaturesCacheJobOptions::Check() const {
     throw InputError("--features", e.what());
   }
   if (!shard.empty()) {
-    ParseCacheShard("--shard", shard);
+    ParseShard("--shard", shard);
     if (shard_dir.empty()) throw InputError("--shard", "needs --shard-dir, where shards are kept");
   } else if (!shard_dir.empty()) {
     throw InputError("--shard-dir", "is for shards only: give --shard K/N too");
@@ -55,7 +55,7 @@ FeaturesCacheJobResult RunFeaturesCache(const FeaturesCacheJobOptions& options,
     result.file = matrix.path();
     result.built = matrix.was_built();
   } else {
-    result.file = data.MatrixShard(scaled, ParseCacheShard("--shard", options.shard),
+    result.file = data.MatrixShard(scaled, ParseShard("--shard", options.shard),
                                    options.shard_dir, progress, stop);
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -91,7 +91,7 @@ const FeatureCache& TrainingData::Matrix(bool scaled, ProgressSink& progress,
   return *slot;
 }
 
-std::filesystem::path TrainingData::MatrixShard(bool scaled, CacheShard shard,
+std::filesystem::path TrainingData::MatrixShard(bool scaled, Shard shard,
                                                 const std::filesystem::path& shard_dir,
                                                 ProgressSink& progress,
                                                 const std::stop_token& stop) {

@@ -40,7 +40,7 @@ class TrainingData {
   // rows of `rows()`.
   const FeatureCache& Matrix(bool scaled, ProgressSink& progress, const std::stop_token& stop);
   // Shard `shard` of that matrix's file, written into `shard_dir` (FeatureCache::BuildShard).
-  std::filesystem::path MatrixShard(bool scaled, CacheShard shard,
+  std::filesystem::path MatrixShard(bool scaled, Shard shard,
                                     const std::filesystem::path& shard_dir, ProgressSink& progress,
                                     const std::stop_token& stop);
   const std::string& dataset_hash();  // content hash, computed once

@@ -30,6 +30,7 @@
 #include "core/util/error.h"
 #include "core/util/random.h"
 #include "core/util/worker_pool.h"
+#include "io/files/shard_files.h"
 #include "io/files/temporary_files.h"
 
 namespace tessera {
@@ -411,53 +412,13 @@ std::vector<uint32_t> SelectedRows(const DatasetReader& dataset,
 
 std::string KeyHash(const std::string& key) { return Hex(Fnv1a(key), 16); }
 
-// Decimal digits only, the whole text.
-bool ParseCount(std::string_view text, uint32_t& out) {
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), out);
-  return error == std::errc() && end == text.data() + text.size() && !text.empty();
-}
-
 // What a shard's header adds to the key of the whole file.
-std::string ShardKeyLine(CacheShard shard, uint64_t first, uint64_t end, uint64_t total) {
+std::string ShardKeyLine(Shard shard, uint64_t first, uint64_t end, uint64_t total) {
   return "shard " + std::to_string(shard.index) + " of " + std::to_string(shard.count) + ", rows " +
          std::to_string(first) + "-" + std::to_string(end) + " of " + std::to_string(total) + "\n";
 }
-uint64_t ShardStart(CacheShard shard, uint64_t total, uint32_t index) {
+uint64_t ShardStart(Shard shard, uint64_t total, uint32_t index) {
   return total * index / shard.count;
-}
-
-std::string ShardName(const std::string& hash, uint32_t index, uint32_t count) {
-  return "features-" + hash + ".shard-" + std::to_string(index) + "-of-" + std::to_string(count) +
-         ".f32cache";
-}
-
-// A shard file's name taken apart: features-<16 hex>.shard-<K>-of-<N>.f32cache.
-struct ShardFile {
-  fs::path path;
-  std::string hash;
-  uint32_t index = 0, count = 0;
-};
-std::optional<ShardFile> ParseShardName(const fs::path& path) {
-  const std::string name = path.filename().string();
-  const std::string prefix = "features-", middle = ".shard-", of = "-of-", suffix = ".f32cache";
-  if (name.size() < prefix.size() + 16 + middle.size() + suffix.size() ||
-      name.compare(0, prefix.size(), prefix) != 0 ||
-      name.compare(prefix.size() + 16, middle.size(), middle) != 0 ||
-      name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) {
-    return std::nullopt;
-  }
-  const std::string numbers =
-      name.substr(prefix.size() + 16 + middle.size(),
-                  name.size() - suffix.size() - prefix.size() - 16 - middle.size());
-  const size_t at = numbers.find(of);
-  if (at == std::string::npos) return std::nullopt;
-  ShardFile f{path, name.substr(prefix.size(), 16), 0, 0};
-  if (!ParseCount(std::string_view(numbers).substr(0, at), f.index) ||
-      !ParseCount(std::string_view(numbers).substr(at + of.size()), f.count) ||
-      f.index >= f.count) {
-    return std::nullopt;
-  }
-  return f;
 }
 
 // The header of a complete cache or shard file; InputError naming it otherwise.
@@ -501,41 +462,6 @@ FileHeader ReadCompleteHeader(int fd, const fs::path& path) {
   return h;
 }
 
-// Every shard of the one run in `folder`, by index; InputError for none, for shards of several
-// runs, or for a missing one.
-std::vector<ShardFile> ShardsOfOneRun(const fs::path& folder) {
-  std::error_code ec;
-  std::map<std::pair<std::string, uint32_t>, std::map<uint32_t, ShardFile>> runs;
-  for (const fs::directory_entry& entry : fs::directory_iterator(folder, ec)) {
-    if (const std::optional<ShardFile> f = ParseShardName(entry.path())) {
-      runs[{f->hash, f->count}][f->index] = *f;
-    }
-  }
-  if (ec) throw InputError(folder, "cannot list the shard folder: " + ec.message());
-  if (runs.empty()) throw InputError(folder, "holds no feature cache shards");
-  if (runs.size() > 1) {
-    std::string list;
-    for (const auto& [run, files] : runs) {
-      list += (list.empty() ? "" : ", ") + std::string("features-") + run.first + " (" +
-              std::to_string(files.size()) + " of " + std::to_string(run.second) + " shards)";
-    }
-    throw InputError(folder, "holds the shards of " + std::to_string(runs.size()) +
-                                 " different runs: " + list + "; keep one run's");
-  }
-  const auto& [run, files] = *runs.begin();
-  std::vector<ShardFile> shards;
-  for (uint32_t k = 0; k < run.second; ++k) {
-    const auto it = files.find(k);
-    if (it == files.end()) {
-      throw InputError(folder / ShardName(run.first, k, run.second),
-                       "is missing: shard " + std::to_string(k) + " of " +
-                           std::to_string(run.second) + " has not finished (run it again)");
-    }
-    shards.push_back(it->second);
-  }
-  return shards;
-}
-
 void CopyRows(int from, const fs::path& from_path, uint64_t from_offset, int to,
               const fs::path& to_path, uint64_t to_offset, uint64_t bytes) {
   constexpr uint64_t kBlock = uint64_t{16} << 20;
@@ -551,18 +477,6 @@ void CopyRows(int from, const fs::path& from_path, uint64_t from_offset, int to,
 }
 
 }  // namespace
-
-CacheShard ParseCacheShard(const std::string& option, const std::string& text) {
-  const size_t slash = text.find('/');
-  CacheShard shard;
-  if (slash == std::string::npos ||
-      !ParseCount(std::string_view(text).substr(0, slash), shard.index) ||
-      !ParseCount(std::string_view(text).substr(slash + 1), shard.count) || shard.count == 0 ||
-      shard.index >= shard.count) {
-    throw InputError(option, "'" + text + "' is not K/N with 0 <= K < N");
-  }
-  return shard;
-}
 
 FeatureCache FeatureCache::OpenOrBuild(const fs::path& dataset_path, const DatasetReader& dataset,
                                        const TessellationSet& set,
@@ -600,8 +514,8 @@ FeatureCache FeatureCache::OpenOrBuild(const fs::path& dataset_path, const Datas
 fs::path FeatureCache::BuildShard(const fs::path& dataset_path, const DatasetReader& dataset,
                                   const TessellationSet& set,
                                   const PreprocessOptions& preprocessing, const Options& options,
-                                  CacheShard shard, const fs::path& shard_dir,
-                                  ProgressSink& progress, const std::stop_token& stop) {
+                                  Shard shard, const fs::path& shard_dir, ProgressSink& progress,
+                                  const std::stop_token& stop) {
   const std::vector<uint32_t> samples = SelectedRows(dataset, options);
   MakeCacheFolder(shard_dir);
   const std::string key =
@@ -611,7 +525,7 @@ fs::path FeatureCache::BuildShard(const fs::path& dataset_path, const DatasetRea
   const uint64_t end = ShardStart(shard, total, shard.index + 1);
   Expected e;
   e.key = key + ShardKeyLine(shard, first, end, total);
-  e.path = shard_dir / ShardName(KeyHash(key), shard.index, shard.count);
+  e.path = shard_dir / ShardFileName("features", KeyHash(key), shard, ".f32cache");
   e.rows = end - first;
   e.columns = FeatureColumnCount(set);
   const Fd existing(::open(e.path.c_str(), O_RDONLY | O_CLOEXEC));
@@ -623,7 +537,7 @@ fs::path FeatureCache::BuildShard(const fs::path& dataset_path, const DatasetRea
 }
 
 fs::path FeatureCache::MergeShards(const fs::path& shard_dir, const fs::path& cache_dir) {
-  const std::vector<ShardFile> shards = ShardsOfOneRun(shard_dir);
+  const std::vector<ShardFile> shards = ShardsOfOneRun(shard_dir, "features", ".f32cache");
   const auto count = static_cast<uint32_t>(shards.size());
   std::deque<Fd> files;  // Fd does not move
   std::vector<FileHeader> headers;
@@ -645,11 +559,11 @@ fs::path FeatureCache::MergeShards(const fs::path& shard_dir, const fs::path& ca
       const std::string_view number = last.substr(of + 4, last.size() - of - 5);
       std::from_chars(number.data(), number.data() + number.size(), total);
     }
-    const CacheShard shard{f.index, count};
+    const Shard shard{f.index, count};
     const uint64_t first = ShardStart(shard, total, f.index);
     const uint64_t end = ShardStart(shard, total, f.index + 1);
     const bool same_columns = headers.empty() || h.columns == headers.front().columns;
-    if (common != key || KeyHash(key) != f.hash ||
+    if (common != key || KeyHash(key) != f.run ||
         h.key.substr(line + 1) != ShardKeyLine(shard, first, end, total) || h.rows != end - first ||
         !same_columns) {
       throw InputError(f.path, "is not shard " + std::to_string(f.index) + " of " +

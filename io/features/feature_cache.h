@@ -13,6 +13,7 @@
 #include "core/tessellation/tessellation.h"
 #include "core/util/progress.h"
 #include "io/dataset/dataset_file.h"
+#include "io/files/shard_files.h"
 
 namespace tessera {
 
@@ -24,15 +25,6 @@ std::string FileContentHash(const std::filesystem::path& path);
 // reuse it. Keyed by the dataset's content hash, the tessellation options and the preprocessing;
 // a file of another key, a truncated one or one of an older layout is rebuilt, never trusted.
 // Layout: docs/feature_cache.md.
-// Shard K of N (0-based) of a feature cache: rows [K·S/N, (K+1)·S/N) of its selection of S rows
-// (docs/feature_cache.md, Shards).
-struct CacheShard {
-  uint32_t index = 0;
-  uint32_t count = 1;
-};
-// "K/N" with 0 <= K < N; InputError naming `option` otherwise.
-CacheShard ParseCacheShard(const std::string& option, const std::string& text);
-
 class FeatureCache final : public FeatureRows {
  public:
   struct Options {
@@ -49,13 +41,14 @@ class FeatureCache final : public FeatureRows {
                                   const DatasetReader& dataset, const TessellationSet& set,
                                   const PreprocessOptions& preprocessing, const Options& options,
                                   ProgressSink& progress, const std::stop_token& stop = {});
-  // Computes one shard of the file OpenOrBuild would build into `shard_dir` (created when
+  // Computes one shard of the file OpenOrBuild would build, rows [K·S/N, (K+1)·S/N) of its S
+  // rows (docs/feature_cache.md, Shards), into `shard_dir` (created when
   // missing), named features-<key hash>.shard-K-of-N.f32cache, written under a temporary name and
   // renamed when complete; a complete shard already there is kept. Returns its path.
   static std::filesystem::path BuildShard(const std::filesystem::path& dataset_path,
                                           const DatasetReader& dataset, const TessellationSet& set,
                                           const PreprocessOptions& preprocessing,
-                                          const Options& options, CacheShard shard,
+                                          const Options& options, Shard shard,
                                           const std::filesystem::path& shard_dir,
                                           ProgressSink& progress, const std::stop_token& stop = {});
   // Joins the N shards of one run in `shard_dir` into the very file OpenOrBuild would have built,

@@ -79,6 +79,22 @@ add_test(NAME feature_cache_shards_merge_to_the_unsharded_file
 set_tests_properties(feature_cache_shards_merge_to_the_unsharded_file PROPERTIES
                      LABELS app FIXTURES_REQUIRED tiny_project TIMEOUT 600)
 
+# Issue 17: evaluate as shards, merged into one experiment equal to the unsharded one.
+add_test(NAME evaluate_shards_merge_to_the_unsharded_experiment
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_evaluate_shards.sh $<TARGET_FILE:tessera>
+                 ${TESSERA_TINY_PROJECT_DIR} ${CMAKE_BINARY_DIR}/test_data/evaluate_shards)
+set_tests_properties(evaluate_shards_merge_to_the_unsharded_experiment PROPERTIES
+                     LABELS "app;slow" FIXTURES_REQUIRED tiny_project TIMEOUT 900)
+
+# ... and the evaluation pipeline through a one-node Slurm: array jobs with afterok merges.
+add_test(NAME evaluate_through_slurm_equals_the_unsharded_run
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_slurm_evaluate.sh $<TARGET_FILE:tessera>
+                 ${TESSERA_TINY_PROJECT_DIR} ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR}/test_data/slurm_evaluate)
+set_tests_properties(evaluate_through_slurm_equals_the_unsharded_run PROPERTIES
+                     LABELS "app;slow" FIXTURES_REQUIRED tiny_project SKIP_RETURN_CODE 77
+                     RESOURCE_LOCK slurm TIMEOUT 900)
+
 # The detector: train-detector, detect and evaluate-detector on a small generated home set.
 set(TESSERA_DETECT_PROJECT_DIR ${CMAKE_BINARY_DIR}/test_data/detect_project)
 add_test(NAME detect_project_fixture

@@ -6,20 +6,11 @@
 # usage: check_feature_cache_shards.sh TESSERA DATASET OUT_DIR
 set -euo pipefail
 tessera=$1 dataset=$2 out=$3
+source "$(dirname "$(readlink -f "$0")")/shard_checks.sh"
 rm -rf "$out"
 mkdir -p "$out"
 cd "$out"
 
-fail() { echo "FAILED: $*" >&2; exit 1; }
-# The command must fail with exit status 2 and one line on stderr that contains $1.
-refuses() {
-  local expected=$1 status=0
-  shift
-  "$@" >/dev/null 2>err.txt || status=$?
-  [ "$status" -eq 2 ] || fail "$* exited with $status, not 2"
-  [ "$(wc -l <err.txt)" -eq 1 ] || fail "$* printed more than one line: $(cat err.txt)"
-  grep -qF -- "$expected" err.txt || fail "$* said '$(cat err.txt)', not '$expected'"
-}
 shard() { "$tessera" features-cache --dataset "$dataset" --cache whole -q "$@" >/dev/null; }
 
 whole=$("$tessera" features-cache --dataset "$dataset" --cache whole -q)
