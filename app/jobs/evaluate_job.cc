@@ -12,6 +12,7 @@
 #include "app/jobs/evaluate_plan.h"
 #include "app/jobs/evaluate_results.h"
 #include "app/jobs/evaluate_rounds.h"
+#include "app/jobs/evaluate_shards.h"
 #include "app/jobs/evaluate_splits.h"
 #include "core/util/error.h"
 #include "io/db/project_database.h"
@@ -141,13 +142,20 @@ void DescribeEvaluateOptions(EvaluateOptions& o, JobOptions& out) {
 JobRun MakeEvaluateJob(const std::filesystem::path& project) {
   EvaluateOptions options;
   options.project = project;
-  return MakeJobRun("Evaluate", std::move(options), &DescribeEvaluateOptions,
-                    [](const EvaluateOptions& o, ProgressSink& progress, std::stop_token stop) {
-                      const EvaluateResult result = RunEvaluate(o, progress, stop);
-                      std::vector<std::string> lines = EvaluateSummary(result);
-                      for (const std::string& w : result.warnings) lines.push_back("warning: " + w);
-                      return lines;
-                    });
+  return MakeJobRun(
+      "Evaluate", std::move(options), &DescribeEvaluateOptions,
+      [](const EvaluateOptions& o, ProgressSink& progress, std::stop_token stop) {
+        if (!o.shard.empty()) {
+          const EvaluateShardResult shard = RunEvaluateShard(o, progress, stop);
+          return std::vector<std::string>{"shard " + o.shard + ": " + std::to_string(shard.items) +
+                                          " of " + std::to_string(shard.total_items) +
+                                          " items, written to " + shard.file.string()};
+        }
+        const EvaluateResult result = RunEvaluate(o, progress, stop);
+        std::vector<std::string> lines = EvaluateSummary(result);
+        for (const std::string& w : result.warnings) lines.push_back("warning: " + w);
+        return lines;
+      });
 }
 
 std::vector<std::string> EvaluateSummary(const EvaluateResult& r) {

@@ -157,6 +157,37 @@ class JobDialogTest : public QObject {
     }
   }
 
+  // A shard of the evaluation from its dialog (--shard, --shard-dir): its file, and the project
+  // as it was (docs/scaling.md).
+  void runsAnEvaluationShardWithoutTheProject() {
+    const fs::path tiny = TESSERA_TINY_PROJECT_DIR;
+    if (!fs::exists(tiny / "complete")) QFAIL("the tiny_project fixture did not run");
+    const fs::path project = fs::path(dir_->path().toStdString()) / "shard.db";
+    fs::copy_file(tiny / "project.db", project);
+    const std::string before = Bytes(project);
+    const fs::path shards = fs::path(dir_->path().toStdString()) / "shards";
+    tessera::ui::JobDialog dialog(tessera::MakeEvaluateJob(project));
+    SetText(dialog, "--dataset", QString::fromStdString((tiny / "tiny.h5").string()));
+    SetText(dialog, "--rounds", "1");
+    SetText(dialog, "--attributes", "gender");
+    SetText(dialog, "--cache", dir_->filePath("cache"));
+    SetText(dialog, "--shard", "1/2");
+    SetText(dialog, "--shard-dir", QString::fromStdString(shards.string()));
+    QSignalSpy finished(&dialog, &tessera::ui::JobDialog::finished);
+    QVERIFY(dialog.Start());
+    QVERIFY(finished.wait(120000));
+    QVERIFY2(dialog.succeeded(), qPrintable(dialog.resultText()));
+    QVERIFY2(dialog.resultText().startsWith("shard 1/2: "), qPrintable(dialog.resultText()));
+    size_t files = 0;
+    for (const auto& entry : fs::directory_iterator(shards)) {
+      QVERIFY2(entry.path().filename().string().find(".shard-1-of-2.json") != std::string::npos,
+               entry.path().c_str());
+      ++files;
+    }
+    QCOMPARE(files, size_t{1});
+    QCOMPARE(Bytes(project), before);
+  }
+
   // Cancel as the first progress report arrives: the job stops before it has written anything.
   void cancelLeavesNoFileAndTheProjectAsItWas() {
     const std::string before = Bytes(project_);
