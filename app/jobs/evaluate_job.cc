@@ -224,12 +224,7 @@ void EvaluateOptions::Check() const {
   protocol.Check();
   learner.Check();
   data.box.Check();
-  if (!shard.empty()) {
-    ParseShard("--shard", shard);
-    if (shard_dir.empty()) throw InputError("--shard", "needs --shard-dir, where shards are kept");
-  } else if (!shard_dir.empty()) {
-    throw InputError("--shard-dir", "is for shards only: give --shard K/N too");
-  }
+  CheckShardOptions(shard, shard_dir);
 }
 
 void CheckEvaluateOptions(const EvaluateOptions& options) {

@@ -15,12 +15,7 @@ void FeaturesCacheJobOptions::Check() const {
   } catch (const std::invalid_argument& e) {
     throw InputError("--features", e.what());
   }
-  if (!shard.empty()) {
-    ParseShard("--shard", shard);
-    if (shard_dir.empty()) throw InputError("--shard", "needs --shard-dir, where shards are kept");
-  } else if (!shard_dir.empty()) {
-    throw InputError("--shard-dir", "is for shards only: give --shard K/N too");
-  }
+  CheckShardOptions(shard, shard_dir);
   if (data.frame_step < 1) throw InputError("--frame-step", "must be 1 or more");
   if (data.threads < 0) throw InputError("--threads", "must be 0 (one per core) or more");
 }
@@ -55,8 +50,8 @@ FeaturesCacheJobResult RunFeaturesCache(const FeaturesCacheJobOptions& options,
     result.file = matrix.path();
     result.built = matrix.was_built();
   } else {
-    result.file = data.MatrixShard(scaled, ParseShard("--shard", options.shard),
-                                   options.shard_dir, progress, stop);
+    result.file = data.MatrixShard(scaled, ParseShard("--shard", options.shard), options.shard_dir,
+                                   progress, stop);
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -332,7 +332,14 @@ TESSERA_AVX2 void PointFeaturesInFours(const PointColumns& d, const std::array<d
   }
 }
 
-const bool kHasAvx2 = __builtin_cpu_supports("avx2");
+// Asked once, after the CPU model is read (a global's initializer might run before it).
+bool HasAvx2() {
+  static const bool has = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return has;
+}
 
 }  // namespace
 #endif
@@ -341,7 +348,7 @@ void PointFeatures(const PointColumns& d, const std::array<double, 3>& mean,
                    const std::array<double, 3>& median, FeatureMask mask, double* f) {
 #if defined(__x86_64__)
   // |d − from| < 2 bound per axis, so the squared distances stay below 12 bound² < 2^52.
-  if (kHasAvx2 && d.bound < (int64_t{1} << 24)) {
+  if (HasAvx2() && d.bound < (int64_t{1} << 24)) {
     PointFeaturesInFours(d, mean, median, mask, f);
     return;
   }

@@ -21,7 +21,6 @@
 #include <map>
 #include <mutex>
 #include <numeric>
-#include <optional>
 #include <stdexcept>
 #include <string_view>
 #include <utility>
@@ -434,7 +433,7 @@ uint64_t GetU64(const unsigned char* p) {
 FileHeader ReadCompleteHeader(int fd, const fs::path& path) {
   unsigned char fixed[kFixedHeaderBytes];
   if (!ReadAt(fd, fixed, sizeof fixed, 0) || std::memcmp(fixed, kMagic, sizeof kMagic) != 0 ||
-      GetU64(fixed + 8) != kLayoutVersion) {
+      GetU64(fixed + 8) != kLayoutVersion) {  // the u32 version, then the reserved u32 0
     throw InputError(path,
                      "is not a feature cache shard of layout " + std::to_string(kLayoutVersion));
   }

@@ -64,6 +64,15 @@ Shard ParseShard(const std::string& option, const std::string& text) {
   return shard;
 }
 
+void CheckShardOptions(const std::string& shard, const fs::path& shard_dir) {
+  if (!shard.empty()) {
+    ParseShard("--shard", shard);
+    if (shard_dir.empty()) throw InputError("--shard", "needs --shard-dir, where shards are kept");
+  } else if (!shard_dir.empty()) {
+    throw InputError("--shard-dir", "is for shards only: give --shard K/N too");
+  }
+}
+
 std::string ShardFileName(const std::string& prefix, const std::string& run, Shard shard,
                           const std::string& suffix) {
   return prefix + "-" + run + ".shard-" + std::to_string(shard.index) + "-of-" +

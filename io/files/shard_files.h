@@ -17,6 +17,8 @@ struct Shard {
 };
 // "K/N" with 0 <= K < N; InputError naming `option` otherwise.
 Shard ParseShard(const std::string& option, const std::string& text);
+// --shard and --shard-dir of a job: both or neither, the shard well-formed; InputError otherwise.
+void CheckShardOptions(const std::string& shard, const std::filesystem::path& shard_dir);
 
 struct ShardFile {
   std::filesystem::path path;
