@@ -5,6 +5,7 @@
 #include <string>
 
 #include "app/cli/cli_context.h"
+#include "app/jobs/synth_job.h"
 #include "core/tessellation/tessellation.h"
 
 namespace tessera::cli {
@@ -18,7 +19,8 @@ void RegisterRenderFrame(CLI::App& app, Context& context);
 void RegisterRelink(CLI::App& app, Context& context);
 void RegisterWriteFixtures(CLI::App& app, Context& context);
 void RegisterSynth(CLI::App& app, Context& context);
-void RegisterAttributes(CLI::App& app, Context& context);  // attributes add|list
+void PrintSynthResult(const SynthResult& result, const Context& context);  // synth, merge synth
+void RegisterAttributes(CLI::App& app, Context& context);                  // attributes add|list
 void RegisterPersons(CLI::App& app, Context& context);  // persons list|assign|rename|merge|subject
 void RegisterTrackCommands(CLI::App& app, Context& context);  // tracks ..., detections ...
 void RegisterVote(CLI::App& app, Context& context);           // vote
@@ -28,7 +30,7 @@ void RegisterExport(CLI::App& app, Context& context);         // export
 void RegisterDataset(CLI::App& app, Context& context);        // dataset info
 void RegisterFeatures(CLI::App& app, Context& context);       // features
 void RegisterFeaturesCache(CLI::App& app, Context& context);  // features-cache
-void RegisterMergeCommands(CLI::App& app, Context& context);  // merge features-cache|evaluate
+void RegisterMergeCommands(CLI::App& app, Context& context);  // merge synth|export|...
 void RegisterTessellations(CLI::App& app, Context& context);  // tessellations
 void RegisterTrain(CLI::App& app, Context& context);          // train, classify
 void RegisterEvaluate(CLI::App& app, Context& context);       // evaluate

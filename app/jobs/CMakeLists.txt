@@ -7,6 +7,7 @@ add_library(tessera_jobs
   classify_job.cc
   dataset_info_job.cc
   detect_job.cc
+  detect_shards.cc
   detector_data.cc
   export_job.cc
   evaluate_detector_job.cc
@@ -17,6 +18,7 @@ add_library(tessera_jobs
   evaluate_shards.cc
   evaluate_splits.cc
   export_samples.cc
+  export_shards.cc
   job_options.cc
   person_region.cc
   results_job.cc
@@ -34,6 +36,7 @@ add_library(tessera_jobs
   report_ordering.cc
   report_tables.cc
   synth_job.cc
+  synth_merge.cc
   train_detector_job.cc
   features_cache_job.cc
   train_job.cc

@@ -6,6 +6,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 
+#include "app/jobs/detect_recordings.h"
 #include "app/jobs/detector_data.h"
 #include "core/detection/run_length.h"
 #include "core/geometry/backprojection.h"
@@ -14,6 +15,7 @@
 #include "core/util/worker_pool.h"
 #include "io/db/project_database.h"
 #include "io/files/detector_model_file.h"
+#include "io/files/shard_files.h"
 #include "io/pcd/pcd_file.h"
 
 namespace tessera {
@@ -93,6 +95,8 @@ DetectorRun RunOf(const RecordingRow& recording, const std::vector<FrameRow>& fr
   return run;
 }
 
+}  // namespace
+
 // One recording's detections, tracked and stored in one transaction.
 DetectedRecording StoreRecording(ProjectDatabase& db, const RecordingRow& recording,
                                  const std::vector<FrameRow>& frames,
@@ -120,6 +124,8 @@ DetectedRecording StoreRecording(ProjectDatabase& db, const RecordingRow& record
   out.dropped_persons = stored.dropped_persons;
   return out;
 }
+
+namespace {
 
 std::vector<fs::path> PcdInputs(const std::vector<fs::path>& inputs) {
   std::vector<fs::path> files;
@@ -199,12 +205,10 @@ std::vector<FoundDetection> FrameDetector::Detect(const detection::DetectorFrame
   return out;
 }
 
-DetectResult RunDetect(const DetectOptions& options, ProgressSink& progress,
-                       const std::stop_token& stop) {
-  if (options.threads < 0) throw InputError("--threads", "must be 0 (one per core) or more");
+void DetectRecordings(const ProjectDatabase& db, const std::vector<RecordingRow>& recordings,
+                      const DetectOptions& options, ProgressSink& progress,
+                      const std::stop_token& stop, const TakeRecording& take) {
   const std::optional<detection::DetectorModel> model = ModelFor(options.detector, options.model);
-  auto db = ProjectDatabase::Open(options.project, ProjectDatabase::Access::kWrite);
-  const std::vector<RecordingRow> recordings = DetectorRecordings(db, options.recordings, false);
   // One queue over the frames of all recordings: the workers go on with the next recording's
   // frames while this thread tracks and stores the one before (docs/PERFORMANCE.md).
   std::vector<std::vector<FrameRow>> frames(recordings.size());
@@ -220,7 +224,6 @@ DetectResult RunDetect(const DetectOptions& options, ProgressSink& progress,
   }
   const auto total = static_cast<int64_t>(items.size());
   DetectorPool pool(options.detector, model ? &*model : nullptr);
-  const auto start = std::chrono::steady_clock::now();
   // A frame's detections are small: 64 of them waiting (two recordings of the demo) cost little.
   OrderedWork<std::vector<FoundDetection>> work(
       items.size(), WorkerThreads(options.threads, items.size()),
@@ -231,7 +234,6 @@ DetectResult RunDetect(const DetectOptions& options, ProgressSink& progress,
         return pool.With([&](FrameDetector& d) { return d.Detect(frame, true); });
       },
       stop, 64);
-  DetectResult result;
   size_t next = 0;
   for (size_t r = 0; r < recordings.size(); ++r) {
     std::vector<std::vector<FoundDetection>> found(frames[r].size());
@@ -239,9 +241,26 @@ DetectResult RunDetect(const DetectOptions& options, ProgressSink& progress,
       f = work.Take(next++);
       progress.Report("detecting", static_cast<int64_t>(next), total);
     }
-    result.recordings.push_back(StoreRecording(db, recordings[r], frames[r], found, options, stop));
-    result.frames += result.recordings.back().frames;
+    take(r, frames[r], std::move(found));
   }
+}
+
+DetectResult RunDetect(const DetectOptions& options, ProgressSink& progress,
+                       const std::stop_token& stop) {
+  if (options.threads < 0) throw InputError("--threads", "must be 0 (one per core) or more");
+  CheckShardOptions(options.shard, options.shard_dir);
+  if (!options.shard.empty()) return RunDetectShard(options, progress, stop);
+  auto db = ProjectDatabase::Open(options.project, ProjectDatabase::Access::kWrite);
+  const std::vector<RecordingRow> recordings = DetectorRecordings(db, options.recordings, false);
+  const auto start = std::chrono::steady_clock::now();
+  DetectResult result;
+  DetectRecordings(db, recordings, options, progress, stop,
+                   [&](size_t r, const std::vector<FrameRow>& frames,
+                       std::vector<std::vector<FoundDetection>>&& found) {
+                     result.recordings.push_back(
+                         StoreRecording(db, recordings[r], frames, found, options, stop));
+                     result.frames += result.recordings.back().frames;
+                   });
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
@@ -285,6 +304,11 @@ void DescribeDetectOptions(DetectOptions& o, JobOptions& out) {
   out.Integer("--threads", o.threads, "threads (0: one per core)");
   out.Flag("--force", o.force,
            "detect again even where a track's person would be lost (docs/detection.md)");
+  out.Text("--shard", o.shard,
+           "detect only in shard K of N (0-based K) of the recordings, into --shard-dir, reading "
+           "the project as an immutable snapshot; `tessera merge detect` stores them");
+  out.Path("--shard-dir", o.shard_dir, "where shards are written (shared by all of them)",
+           OptionKind::kOutputPath);
 }
 
 std::vector<std::string> DetectSummary(const DetectResult& r) {
@@ -310,6 +334,7 @@ std::vector<std::string> DetectSummary(const DetectResult& r) {
     for (const std::string& person : d.dropped_persons)
       lines.push_back("  person " + person + " lost its track (--force)");
   }
+  if (!r.shard_file.empty()) lines.push_back("wrote " + r.shard_file.string());
   std::snprintf(line, sizeof line, "%lld frames in %.1f s (%.1f frames/s)",
                 static_cast<long long>(r.frames), r.seconds,
                 r.seconds > 0 ? static_cast<double>(r.frames) / r.seconds : 0.0);

@@ -53,6 +53,11 @@ struct DetectOptions {
   int threads = 0;                  // 0: one per core
   bool force = false;  // detect again even if a curator's person assignment would be lost
   tracking::TrackerOptions tracker;
+  // Shard K of N (docs/scaling.md, detect): recordings K, K + N, ... detected into a file of
+  // `shard_dir`, the project read as an immutable snapshot and not written;
+  // `tessera merge detect` tracks and stores the N in recording order.
+  std::string shard;  // "K/N"; empty: the whole run, stored in the project
+  std::filesystem::path shard_dir;
 };
 
 struct DetectedRecording {
@@ -64,13 +69,24 @@ struct DetectedRecording {
 };
 
 struct DetectResult {
-  std::vector<DetectedRecording> recordings;
+  std::vector<DetectedRecording> recordings;  // a shard's: not tracked yet, so no tracks
+  std::filesystem::path shard_file;           // what a shard wrote
   double seconds = 0.0;
   int64_t frames = 0;
 };
 
 DetectResult RunDetect(const DetectOptions& options, ProgressSink& progress,
                        const std::stop_token& stop = {});
+
+// `tessera merge detect`: the shard files of one run tracked and stored into the project as the
+// unsharded run stores them. A missing, foreign, duplicated or incomplete shard, or a project
+// changed since the shards read it, is refused with InputError and nothing is stored.
+struct MergeDetectOptions {
+  std::filesystem::path project;
+  std::filesystem::path shard_dir;
+};
+void DescribeMergeDetectOptions(MergeDetectOptions& options, JobOptions& out);
+DetectResult RunMergeDetect(const MergeDetectOptions& options, ProgressSink& progress);
 
 // Detection in a project's recordings as the CLI and the Studio's dialog offer it
 // (job_options.h); the project comes from the caller.

@@ -7,7 +7,6 @@
 
 #include "app/jobs/evaluate_plan.h"
 #include "core/util/error.h"
-#include "core/util/random.h"
 #include "io/files/output_file.h"
 
 namespace tessera {
@@ -29,25 +28,12 @@ json ResultOptions(const EvaluateOptions& options) {
   if (!copy.splits.empty()) copy.splits = fs::absolute(options.splits).lexically_normal();
   JobOptions described;
   DescribeEvaluateOptions(copy, described);
-  json texts = json::object();
-  for (const JobOption& option : described.all()) {
-    const std::string& n = option.name;
-    if (n == "--name" || n == "--shard" || n == "--shard-dir" || n == "--threads" || n == "--cache")
-      continue;
-    texts[n] = option.value();
-  }
-  return texts;
+  return described.Texts({"--name", "--shard", "--shard-dir", "--threads", "--cache"});
 }
 
 // The run's name: what makes its results, hashed.
 std::string RunName(const json& options, const std::string& dataset_hash, size_t items) {
-  const std::string what =
-      json{{"options", options}, {"dataset", dataset_hash}, {"items", items}}.dump();
-  const uint64_t h = Fnv1a(what);
-  static const char* kDigits = "0123456789abcdef";
-  std::string hex(16, '0');
-  for (size_t i = 0; i < 16; ++i) hex[15 - i] = kDigits[(h >> (4 * i)) & 15];
-  return hex;
+  return RunNameOf(json{{"options", options}, {"dataset", dataset_hash}, {"items", items}}.dump());
 }
 
 json ExactNumber(double v) { return std::isnan(v) ? json(nullptr) : json(v); }
@@ -167,40 +153,19 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
 
 // The shard files of one run, read and checked against each other.
 std::vector<json> ReadShards(const fs::path& folder) {
-  const std::vector<ShardFile> files = ShardsOfOneRun(folder, kPrefix, kSuffix);
-  std::vector<json> shards;
-  for (const ShardFile& f : files) {
-    json j;
-    try {
-      j = json::parse(ReadTextFile(f.path));
-    } catch (const json::exception& e) {
-      throw InputError(f.path, std::string("is not an evaluate shard: ") + e.what());
+  std::vector<json> shards = ReadJsonShards(folder, kPrefix, kSuffix, "", kFormat, kVersion,
+                                            {"options", "items", "dataset_hash"});
+  for (size_t k = 0; k < shards.size(); ++k) {
+    const json& j = shards[k];
+    const size_t expected =
+        ItemsOfShard(j["items"].get<size_t>(), {uint32_t(k), uint32_t(shards.size())});
+    if (!j.contains("results") || j["results"].size() != expected) {
+      throw InputError(
+          folder /
+              ShardFileName(kPrefix, j["run"], {uint32_t(k), uint32_t(shards.size())}, kSuffix),
+          "is incomplete: " + std::to_string(j.value("results", json::array()).size()) + " of " +
+              std::to_string(expected) + " items");
     }
-    const auto not_ours = [&] {
-      return InputError(f.path, "is not shard " + std::to_string(f.index) + " of " +
-                                    std::to_string(f.count) +
-                                    " of the run its name says (other options, another dataset, "
-                                    "or renamed)");
-    };
-    if (!j.is_object() || j.value("format", "") != kFormat || j.value("version", 0) != kVersion ||
-        !j.contains("results") || !j.contains("items") || !j.contains("options")) {
-      throw InputError(f.path, "is not an evaluate shard of version " + std::to_string(kVersion));
-    }
-    if (j.value("run", "") != f.run || j.value("shard", -1) != static_cast<int64_t>(f.index) ||
-        j.value("of", -1) != static_cast<int64_t>(f.count)) {
-      throw not_ours();
-    }
-    if (!shards.empty() &&
-        (j["options"] != shards[0]["options"] || j["items"] != shards[0]["items"] ||
-         j["dataset_hash"] != shards[0]["dataset_hash"])) {
-      throw not_ours();
-    }
-    const size_t expected = ItemsOfShard(j["items"].get<size_t>(), {f.index, f.count});
-    if (j["results"].size() != expected) {
-      throw InputError(f.path, "is incomplete: " + std::to_string(j["results"].size()) + " of " +
-                                   std::to_string(expected) + " items");
-    }
-    shards.push_back(std::move(j));
   }
   return shards;
 }
@@ -266,13 +231,7 @@ EvaluateResult RunMergeEvaluate(const MergeEvaluateOptions& merge, ProgressSink&
   EvaluateOptions options;
   JobOptions described;
   DescribeEvaluateOptions(options, described);
-  for (const auto& [name, text] : shards[0]["options"].items()) {
-    try {
-      described.Find(name).assign(text.get<std::string>());
-    } catch (const std::out_of_range&) {
-      throw InputError(merge.shard_dir, "the shards name an option this version has not: " + name);
-    }
-  }
+  described.Assign(shards[0]["options"], merge.shard_dir);
   options.project = merge.project;
   CheckEvaluateOptions(options);
   const std::string name = merge.name.empty() ? DefaultExperimentName() : merge.name;

@@ -13,6 +13,7 @@
 #include "core/util/worker_pool.h"
 #include "io/dataset/dataset_file.h"
 #include "io/files/output_file.h"
+#include "io/files/shard_files.h"
 #include "tessera/git_commit.h"
 #include "tessera/version.h"
 
@@ -124,25 +125,6 @@ std::vector<DatasetPerson> PersonsOf(const ProjectDatabase& db, const ExportPlan
   return persons;
 }
 
-// Writes the dataset file of the plan at `temp`.
-void WriteDataset(const fs::path& temp, const DatasetHeader& header,
-                  std::vector<DatasetPerson> persons,
-                  const std::vector<AttributeAgreement>& agreement, const ExportOptions& options,
-                  const ExportPlan& plan, ProgressSink& progress, std::stop_token stop,
-                  ExportResult& result) {
-  {
-    DatasetWriterOptions writer_options;
-    writer_options.gzip_level = options.gzip_level;
-    writer_options.compression_threads = 1;
-    DatasetWriter writer(temp, header, std::move(persons), writer_options);
-    DecodeInOrder(plan, options, progress, stop, result,
-                  [&](const DatasetSample& sample) { writer.Append(sample); });
-    writer.Finish(agreement);
-    result.samples = writer.samples();
-    result.points = writer.points();
-  }
-}
-
 }  // namespace
 
 namespace {
@@ -176,8 +158,8 @@ void ParseStep(const std::string& text, ExportOptions& options) {
 }  // namespace
 
 void DescribeExportOptions(ExportOptions& o, JobOptions& out) {
-  out.Path("OUT", o.out, "the .h5 file to write (a new folder for --layout srl)",
-           OptionKind::kOutputPath, true);
+  out.Path("OUT", o.out, "the .h5 file to write (a new folder for --layout srl); not with --shard",
+           OptionKind::kOutputPath);
   out.Add({"--layout",
            OptionKind::kChoice,
            "hdf5 or srl",
@@ -233,6 +215,11 @@ void DescribeExportOptions(ExportOptions& o, JobOptions& out) {
            "SRL layout: remove <out>.partial, left by an interrupted run, and start again");
   out.Integer("--threads", o.threads, "frames decoded at once (0: one per core)");
   out.Integer("--gzip", o.gzip_level, "gzip level 0-9");
+  out.Text("--shard", o.shard,
+           "export only shard K of N (0-based K) of the frames into --shard-dir, reading the "
+           "project as an immutable snapshot; `tessera merge export` joins them");
+  out.Path("--shard-dir", o.shard_dir, "where shards are written (shared by all of them)",
+           OptionKind::kOutputPath);
 }
 
 JobRun MakeExportJob(const std::filesystem::path& project) {
@@ -274,6 +261,13 @@ std::vector<std::string> ExportSummary(const ExportResult& r) {
 
 void ExportOptions::Check() const {
   if (project.empty()) throw InputError("--project", "is required");
+  CheckShardOptions(shard, shard_dir);
+  if (!shard.empty()) {
+    if (!out.empty())
+      throw InputError("OUT", "is for whole exports: a shard writes into --shard-dir");
+    if (layout != ExportLayout::kHdf5) throw InputError("--shard", "is for the HDF5 layout only");
+    return;
+  }
   if (out.empty()) throw InputError("OUT", "is required");
   if (default_step < 1) throw InputError("--frame-step", "must be 1 or more");
   for (const auto& [kind, step] : frame_steps) {
@@ -320,42 +314,56 @@ ExportPlan PlanExport(const ProjectDatabase& db, const ExportOptions& options) {
   return plan;
 }
 
-ExportResult RunExport(const ExportOptions& options, ProgressSink& progress, std::stop_token stop) {
-  options.Check();
-  const auto db = ProjectDatabase::Open(options.project, ProjectDatabase::Access::kRead);
-  ExportResult result;
+ExportFileParts PrepareExport(const ProjectDatabase& db, const ExportOptions& options,
+                              ProgressSink& progress, ExportResult& result) {
   result.out = options.out;
   progress.Report("planning", 0, 0);
   result.plan = PlanExport(db, options);
-  const ExportPlan& plan = result.plan;
-  const std::vector<AttributeLabels> labels =
-      ComputeLabels(LoadLabelInputs(db, plan.attributes, options.min_votes));
-  std::vector<DatasetPerson> persons = PersonsOf(db, plan, labels);
-  result.persons = static_cast<int64_t>(persons.size());
+  ExportFileParts parts;
+  parts.labels = ComputeLabels(LoadLabelInputs(db, result.plan.attributes, options.min_votes));
+  parts.persons = PersonsOf(db, result.plan, parts.labels);
+  result.persons = static_cast<int64_t>(parts.persons.size());
+  parts.header.attributes = result.plan.attributes;
+  parts.header.source_project = fs::absolute(options.project).lexically_normal().string();
+  parts.header.tool_version = std::string(TESSERA_VERSION) + " (" + TESSERA_GIT_COMMIT + ")";
+  parts.header.export_options_json = OptionsJson(options, result.plan).dump();
+  for (const AttributeLabels& a : parts.labels) parts.agreement.push_back(a.agreement);
+  return parts;
+}
 
-  if (options.layout == ExportLayout::kSrl) {
-    ExportSrlLayout(options, plan, persons, labels, progress, stop, result);
-    return result;
-  }
-
-  DatasetHeader header;
-  header.attributes = plan.attributes;
-  header.source_project = fs::absolute(options.project).lexically_normal().string();
-  header.tool_version = std::string(TESSERA_VERSION) + " (" + TESSERA_GIT_COMMIT + ")";
-  header.export_options_json = OptionsJson(options, plan).dump();
-  std::vector<AttributeAgreement> agreement;
-  for (const AttributeLabels& a : labels) agreement.push_back(a.agreement);
-
-  WriteAtomically(options.out, [&](const fs::path& temp) {
+void WriteDataset(const fs::path& target, const ExportFileParts& parts,
+                  const ExportOptions& options, const ExportPlan& plan, ProgressSink& progress,
+                  std::stop_token stop, ExportResult& result) {
+  WriteAtomically(target, [&](const fs::path& temp) {
     // The user knows the file by its name, not by the temporary one.
     try {
-      WriteDataset(temp, header, std::move(persons), agreement, options, plan, progress, stop,
-                   result);
+      DatasetWriterOptions writer_options;
+      writer_options.gzip_level = options.gzip_level;
+      writer_options.compression_threads = 1;
+      DatasetWriter writer(temp, parts.header, parts.persons, writer_options);
+      DecodeInOrder(plan, options, progress, stop, result,
+                    [&](const DatasetSample& sample) { writer.Append(sample); });
+      writer.Finish(parts.agreement);
+      result.samples = writer.samples();
+      result.points = writer.points();
     } catch (const InputError& e) {
       if (e.where() != temp.string()) throw;
-      throw InputError(options.out, e.what());
+      throw InputError(target, e.what());
     }
   });
+}
+
+ExportResult RunExport(const ExportOptions& options, ProgressSink& progress, std::stop_token stop) {
+  options.Check();
+  if (!options.shard.empty()) return RunExportShard(options, progress, stop);
+  const auto db = ProjectDatabase::Open(options.project, ProjectDatabase::Access::kRead);
+  ExportResult result;
+  const ExportFileParts parts = PrepareExport(db, options, progress, result);
+  if (options.layout == ExportLayout::kSrl) {
+    ExportSrlLayout(options, result.plan, parts.persons, parts.labels, progress, stop, result);
+  } else {
+    WriteDataset(options.out, parts, options, result.plan, progress, stop, result);
+  }
   return result;
 }
 

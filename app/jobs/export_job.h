@@ -39,6 +39,10 @@ struct ExportOptions {
   int threads = 0;               // frames decoded at once; 0 = one per core
   int gzip_level = 1;
   CutOutParams cut_out;
+  // Shard K of N (docs/scaling.md, export): a contiguous share of the frames into a file of
+  // `shard_dir`, instead of `out`; `tessera merge export` joins the N.
+  std::string shard;  // "K/N"; empty: the whole export into `out`
+  std::filesystem::path shard_dir;
 
   // Throws InputError naming the option or path that is wrong.
   void Check() const;
@@ -95,5 +99,17 @@ std::vector<std::string> ExportSummary(const ExportResult& result);
 
 ExportResult RunExport(const ExportOptions& options, ProgressSink& progress,
                        std::stop_token stop = {});
+
+// `tessera merge export`: the N shard files of one export joined into `out`, a dataset file with
+// the contents the unsharded export writes. A missing, foreign, duplicated or incomplete shard is
+// refused with InputError and `out` is left as it was.
+struct MergeExportOptions {
+  std::filesystem::path shard_dir;
+  std::filesystem::path out;
+  bool force = false;  // replace an existing `out` once the merged file is complete
+};
+void DescribeMergeExportOptions(MergeExportOptions& options, JobOptions& out);
+ExportResult RunMergeExport(const MergeExportOptions& options, ProgressSink& progress,
+                            std::stop_token stop = {});
 
 }  // namespace tessera

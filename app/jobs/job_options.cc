@@ -240,4 +240,22 @@ const JobOption& JobOptions::Find(const std::string& name) const {
   throw std::out_of_range("no option " + name);
 }
 
+std::map<std::string, std::string> JobOptions::Texts(const std::set<std::string>& leave_out) const {
+  std::map<std::string, std::string> texts;
+  for (const JobOption& o : options_)
+    if (!leave_out.count(o.name)) texts[o.name] = o.value();
+  return texts;
+}
+
+void JobOptions::Assign(const std::map<std::string, std::string>& texts,
+                        const std::filesystem::path& where) const {
+  for (const auto& [name, text] : texts) {
+    try {
+      Find(name).assign(text);
+    } catch (const std::out_of_range&) {
+      throw InputError(where, "the shards name an option this version has not: " + name);
+    }
+  }
+}
+
 }  // namespace tessera

@@ -3,7 +3,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
+#include <set>
 #include <stop_token>
 #include <string>
 #include <vector>
@@ -69,6 +71,13 @@ class JobOptions {
   const std::vector<JobOption>& all() const { return options_; }
   // The option called `name`; std::out_of_range when the job has none.
   const JobOption& Find(const std::string& name) const;
+
+  // The options' values as texts, by name, but those in `leave_out`: what a shard records of the
+  // options its result follows from, for its merge (docs/scaling.md).
+  std::map<std::string, std::string> Texts(const std::set<std::string>& leave_out) const;
+  // Assigns texts of Texts(); InputError naming `where` (the shards) for a name not described.
+  void Assign(const std::map<std::string, std::string>& texts,
+              const std::filesystem::path& where) const;
 
  private:
   std::vector<JobOption> options_;

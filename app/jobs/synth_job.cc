@@ -5,12 +5,14 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "app/jobs/synth_shard_file.h"
 #include "core/geometry/person_sample.h"
 #include "core/synth/population.h"
 #include "core/synth/synth_recording.h"
 #include "core/util/error.h"
 #include "core/util/worker_pool.h"
 #include "io/files/output_file.h"
+#include "io/files/shard_files.h"
 #include "io/files/temporary_files.h"
 #include "io/synth/synth_config_json.h"
 #include "io/synth/synth_output.h"
@@ -139,32 +141,35 @@ std::vector<SynthRecordingSummary> RenderAll(const std::vector<synth::RecordingP
   return summaries;
 }
 
-void WriteManifest(const fs::path& path, const SynthOptions& options,
-                   const synth::SynthConfig& config, const SynthResult& result) {
+nlohmann::json RecordingsJson(const std::vector<SynthRecordingSummary>& summaries) {
   nlohmann::json recordings = nlohmann::json::array();
-  for (const SynthRecordingSummary& r : result.recordings) {
+  for (const SynthRecordingSummary& r : summaries) {
     recordings.push_back({{"name", r.name},
                           {"sequence_kind", r.sequence_kind},
                           {"persons", r.persons},
                           {"frames", r.frames}});
   }
-  const nlohmann::json manifest = {
-      {"format", "tessera_synth"},
-      {"format_version", 1},
-      {"tool", std::string("tessera ") + TESSERA_VERSION + " (" + TESSERA_GIT_COMMIT + ")"},
-      {"config", options.config.filename().string()},
-      {"dataset", config.dataset},
-      {"seed", result.seed},
-      {"sensor", config.sensor.name},
-      {"persons", result.persons},
-      {"subjects", result.subjects},
-      {"votes", result.votes},
-      {"frames", result.frames},
-      {"srl_layout", config.srl_layout},
-      {"srl_clouds", result.srl_clouds},
-      {"persons_only", options.persons_only},
-      {"recordings", recordings}};
-  WriteTextFile(path, manifest.dump(2) + "\n");
+  return recordings;
+}
+
+// synth.json (schemas/synth_output.md); a merge of shards writes it from their parts.
+nlohmann::json Manifest(const SynthOptions& options, const synth::SynthConfig& config,
+                        const SynthResult& result) {
+  return {{"format", "tessera_synth"},
+          {"format_version", 1},
+          {"tool", std::string("tessera ") + TESSERA_VERSION + " (" + TESSERA_GIT_COMMIT + ")"},
+          {"config", options.config.filename().string()},
+          {"dataset", config.dataset},
+          {"seed", result.seed},
+          {"sensor", config.sensor.name},
+          {"persons", result.persons},
+          {"subjects", result.subjects},
+          {"votes", result.votes},
+          {"frames", result.frames},
+          {"srl_layout", config.srl_layout},
+          {"srl_clouds", result.srl_clouds},
+          {"persons_only", options.persons_only},
+          {"recordings", RecordingsJson(result.recordings)}};
 }
 
 int64_t CountSubjects(const std::vector<synth::PersonSpec>& population) {
@@ -177,47 +182,132 @@ int64_t CountSubjects(const std::vector<synth::PersonSpec>& population) {
 
 void SynthOptions::Check() const {
   if (config.empty()) throw InputError("--config", "is required");
-  if (out.empty()) throw InputError("--out", "is required");
+  CheckShardOptions(shard, shard_dir);
+  if (out.empty() && shard.empty()) throw InputError("--out", "is required");
+  if (!out.empty() && !shard.empty())
+    throw InputError("--out", "is for whole runs: a shard writes into --shard-dir");
   if (threads < 0) throw InputError("--threads", "must be 0 (one per core) or more");
 }
+
+namespace {
+
+// The population, its votes and the recordings' plans: drawn alike by every shard.
+struct Drawn {
+  std::vector<synth::PersonSpec> population;
+  std::vector<synth::SimulatedVote> votes;
+  std::vector<synth::RecordingPlan> plans;
+};
+
+Drawn Draw(const SynthOptions& options, const synth::SynthConfig& config, SynthResult& result) {
+  result.seed = options.seed.value_or(config.seed);
+  Drawn drawn;
+  drawn.population =
+      synth::DrawPopulation(config.population, SeedFor(result.seed, {kPopulationSeed}));
+  drawn.votes =
+      synth::SimulateVotes(drawn.population, config.annotators, SeedFor(result.seed, {kVotesSeed}));
+  result.persons = static_cast<int64_t>(drawn.population.size());
+  result.subjects = CountSubjects(drawn.population);
+  result.votes = static_cast<int64_t>(drawn.votes.size());
+  if (!options.persons_only) {
+    drawn.plans =
+        synth::PlanRecordings(config, drawn.population, SeedFor(result.seed, {kRecordingsSeed}));
+  }
+  return drawn;
+}
+
+// Writes into `folder` the population files (when `population_files`) and the recordings of
+// `plans`, with their SRL crops.
+void Generate(const fs::path& folder, const SynthOptions& options, const synth::SynthConfig& config,
+              const Drawn& drawn, const std::vector<synth::RecordingPlan>& plans,
+              bool population_files, ProgressSink& progress, const std::stop_token& stop,
+              SynthResult& result) {
+  MakeFolders(folder / "recordings");
+  std::optional<SrlLayoutWriter> srl;
+  if (config.srl_layout || options.persons_only) srl.emplace(folder / "srl");
+  if (population_files) {
+    WritePersonsJson(folder / "persons.json", drawn.population);
+    WriteVotesCsv(folder / "votes.csv", drawn.votes);
+    if (srl) srl->WriteGroundtruth(drawn.population, MajorityLabels(drawn.population, drawn.votes));
+  }
+  RenderContext context{config, drawn.population, srl, folder / "recordings"};
+  result.recordings = RenderAll(plans, context, options.threads, progress, stop);
+  result.frames = context.frames_done;
+  result.srl_clouds = context.srl_clouds;
+}
+
+// The name of a sharded run: what its files follow from (the tool too, since the files say it).
+std::string SynthRunName(const SynthOptions& options, const SynthResult& result, size_t plans) {
+  return RunNameOf(nlohmann::json{{"config", ReadTextFile(options.config)},
+                                  {"seed", result.seed},
+                                  {"persons_only", options.persons_only},
+                                  {"recordings", plans},
+                                  {"tool", std::string(TESSERA_VERSION) + TESSERA_GIT_COMMIT}}
+                       .dump());
+}
+
+// Shard K of N: recordings K, K + N, ... into <shard_dir>/synth-<run>.shard-K-of-N/, with
+// shard.json saying which; a rerun replaces the folder.
+SynthResult RunSynthShard(const SynthOptions& options, const synth::SynthConfig& config,
+                          ProgressSink& progress, const std::stop_token& stop) {
+  const Shard shard = ParseShard("--shard", options.shard);
+  SynthResult result;
+  progress.Report("drawing the population", 0, 0);
+  const Drawn drawn = Draw(options, config, result);
+  std::vector<synth::RecordingPlan> mine;
+  std::vector<size_t> indices;
+  for (size_t i = shard.index; i < drawn.plans.size(); i += shard.count) {
+    mine.push_back(drawn.plans[i]);
+    indices.push_back(i);
+  }
+  const std::string run = SynthRunName(options, result, drawn.plans.size());
+  MakeFolders(options.shard_dir);
+  result.out =
+      options.shard_dir / ShardFileName(synth_shard::kPrefix, run, shard, synth_shard::kSuffix);
+  const fs::path partial = ClaimPartialFolder(result.out, true, "");
+  std::error_code ec;
+  try {
+    Generate(partial, options, config, drawn, mine, shard.index == 0, progress, stop, result);
+    SynthResult whole = result;
+    whole.recordings.clear();
+    whole.frames = whole.srl_clouds = 0;
+    const nlohmann::json file = {{"format", synth_shard::kFormat},
+                                 {"version", synth_shard::kVersion},
+                                 {"run", run},
+                                 {"shard", shard.index},
+                                 {"of", shard.count},
+                                 {"total", drawn.plans.size()},
+                                 {"manifest", Manifest(options, config, whole)},
+                                 {"indices", indices},
+                                 {"recordings", RecordingsJson(result.recordings)},
+                                 {"frames", result.frames},
+                                 {"srl_clouds", result.srl_clouds}};
+    WriteTextFile(partial / synth_shard::kInner, file.dump(1) + "\n");
+    fs::remove(partial / ".writer", ec);
+    ReplaceWith(partial, result.out);
+  } catch (...) {
+    fs::remove_all(partial, ec);
+    throw;
+  }
+  return result;
+}
+
+}  // namespace
 
 SynthResult RunSynth(const SynthOptions& options, ProgressSink& progress, std::stop_token stop) {
   options.Check();
   const synth::SynthConfig config = ReadSynthConfig(options.config);
+  if (!options.shard.empty()) return RunSynthShard(options, config, progress, stop);
   CheckOutputFolder(options.out);
   SynthResult result;
   result.out = options.out;
-  result.seed = options.seed.value_or(config.seed);
   progress.Report("drawing the population", 0, 0);
-  const auto population =
-      synth::DrawPopulation(config.population, SeedFor(result.seed, {kPopulationSeed}));
-  const auto votes =
-      synth::SimulateVotes(population, config.annotators, SeedFor(result.seed, {kVotesSeed}));
-  result.persons = static_cast<int64_t>(population.size());
-  result.subjects = CountSubjects(population);
-  result.votes = static_cast<int64_t>(votes.size());
-  const auto plans =
-      options.persons_only
-          ? std::vector<synth::RecordingPlan>{}
-          : synth::PlanRecordings(config, population, SeedFor(result.seed, {kRecordingsSeed}));
-
+  const Drawn drawn = Draw(options, config, result);
   const fs::path partial =
       ClaimPartialFolder(options.out, options.discard_partial, "--discard-partial");
   std::error_code ec;
   try {
-    MakeFolders(partial / "recordings");
-    WritePersonsJson(partial / "persons.json", population);
-    WriteVotesCsv(partial / "votes.csv", votes);
-    std::optional<SrlLayoutWriter> srl;
-    if (config.srl_layout || options.persons_only) {
-      srl.emplace(partial / "srl");
-      srl->WriteGroundtruth(population, MajorityLabels(population, votes));
-    }
-    RenderContext context{config, population, srl, partial / "recordings"};
-    result.recordings = RenderAll(plans, context, options.threads, progress, stop);
-    result.frames = context.frames_done;
-    result.srl_clouds = context.srl_clouds;
-    WriteManifest(partial / "synth.json", options, config, result);
+    Generate(partial, options, config, drawn, drawn.plans, true, progress, stop, result);
+    WriteTextFile(partial / "synth.json", Manifest(options, config, result).dump(2) + "\n");
     // rename() would replace an empty folder that appeared meanwhile: look again first.
     if (fs::exists(options.out, ec)) throw InputError(options.out, "appeared while generating");
     FinishPartialFolder(partial, options.out);

@@ -18,6 +18,10 @@ struct SynthOptions {
   bool persons_only = false;     // population, votes and groundtruth.txt only; no rendering
   int threads = 0;               // recordings rendered at once; 0 = one per core
   bool discard_partial = false;  // remove `<out>.partial` left by a killed run
+  // Shard K of N (docs/scaling.md): recordings K, K + N, ... (the population files with shard 0)
+  // into a folder of `shard_dir` instead of `out`; `tessera merge synth` joins the N.
+  std::string shard;  // "K/N"; empty: the whole run into `out`
+  std::filesystem::path shard_dir;
 
   // Throws InputError naming the option that is wrong.
   void Check() const;
@@ -31,7 +35,7 @@ struct SynthRecordingSummary {
 };
 
 struct SynthResult {
-  std::filesystem::path out;
+  std::filesystem::path out;  // the folder written (a shard's folder for a shard)
   uint64_t seed = 0;
   int64_t persons = 0;
   int64_t subjects = 0;
@@ -48,5 +52,16 @@ struct SynthResult {
 // config and seed give identical files whatever the number of threads.
 SynthResult RunSynth(const SynthOptions& options, ProgressSink& progress,
                      std::stop_token stop = {});
+
+// `tessera merge synth`: the N shard folders of one run joined into `out`, byte for byte the
+// folder the unsharded run writes. Files are hard-linked from the shards where the filesystem
+// allows (copied otherwise), so the shards stay intact. A missing, foreign, duplicated or
+// incomplete shard is refused with InputError and `out` is not created.
+struct MergeSynthOptions {
+  std::filesystem::path shard_dir;
+  std::filesystem::path out;
+  bool discard_partial = false;
+};
+SynthResult RunMergeSynth(const MergeSynthOptions& options, ProgressSink& progress);
 
 }  // namespace tessera

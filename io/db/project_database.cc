@@ -225,7 +225,51 @@ ProjectDatabase ProjectDatabase::Open(const fs::path& path, Access access) {
   }
 }
 
+namespace {
+
+// file: URI of a path, with what a URI gives a meaning to escaped.
+std::string FileUri(const fs::path& path) {
+  static const char* kDigits = "0123456789ABCDEF";
+  std::string uri = "file:";
+  for (const char text : fs::absolute(path).lexically_normal().string()) {
+    const auto c = static_cast<unsigned char>(text);
+    if (c == '%' || c == '?' || c == '#' || c <= ' ' || c >= 0x7f) {
+      uri += '%';
+      uri += kDigits[c >> 4];
+      uri += kDigits[c & 15];
+    } else {
+      uri += text;
+    }
+  }
+  return uri + "?immutable=1";
+}
+
+sqlite::Connection OpenImmutable(const fs::path& path) {
+  std::error_code error;
+  if (!fs::is_regular_file(path, error)) throw InputError(path, "no such project file");
+  fs::path wal = path;
+  wal += "-wal";
+  if (fs::exists(wal, error)) {
+    throw InputError(path,
+                     "has a write-ahead log beside it (a program has it open): close it "
+                     "before shards read the project");
+  }
+  return sqlite::Open(FileUri(path), SQLITE_OPEN_READONLY | SQLITE_OPEN_URI);
+}
+
+}  // namespace
+
 ProjectDatabase ProjectDatabase::OpenCounted(const fs::path& path, Access access, FileId id) {
+  if (access == Access::kSnapshot) {
+    auto file = OpenImmutable(path);
+    Configure(file.get());
+    const int version = CheckTesseraSchema(file.get(), path);
+    sqlite::Connection snapshot;
+    if (version < db::LatestSchemaVersion()) snapshot = MigratedCopy(file.get(), version);
+    if (snapshot) file = std::move(snapshot);
+    sqlite::Exec(file.get(), "PRAGMA query_only = ON");
+    return ProjectDatabase(path, file.release(), nullptr, version, access, id);
+  }
   // A project in WAL mode is not even readable without its -shm file, which a read-only
   // filesystem cannot hold; SQLite would only say it cannot open the file.
   if (OnReadOnlyFilesystem(path)) {

@@ -233,7 +233,11 @@ struct RecordingImport {
 // Opening never writes: a read-only handle to an older schema migrates an in-memory copy.
 class ProjectDatabase {
  public:
-  enum class Access { kRead, kWrite };
+  // kSnapshot: how the shards of a sharded job read a project (docs/scaling.md): SQLite's
+  // immutable=1, no locks and no -wal or -shm files, so that many nodes can read one file over a
+  // network filesystem, where WAL's shared memory does not work. The file must not change while
+  // they read it; one with a write-ahead log beside it (a program has it open) is refused.
+  enum class Access { kRead, kWrite, kSnapshot };
   using FileId = std::pair<uint64_t, uint64_t>;  // device and inode
 
   // Creates a new project at `path`; InputError if the file exists or the folder is missing.

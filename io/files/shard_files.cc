@@ -8,6 +8,8 @@
 #include <utility>
 
 #include "core/util/error.h"
+#include "core/util/random.h"
+#include "io/files/output_file.h"
 
 namespace tessera {
 namespace {
@@ -73,6 +75,14 @@ void CheckShardOptions(const std::string& shard, const fs::path& shard_dir) {
   }
 }
 
+std::string RunNameOf(const std::string& what) {
+  const uint64_t h = Fnv1a(what);
+  static const char* kDigits = "0123456789abcdef";
+  std::string hex(16, '0');
+  for (size_t i = 0; i < 16; ++i) hex[15 - i] = kDigits[(h >> (4 * i)) & 15];
+  return hex;
+}
+
 std::string ShardFileName(const std::string& prefix, const std::string& run, Shard shard,
                           const std::string& suffix) {
   return prefix + "-" + run + ".shard-" + std::to_string(shard.index) + "-of-" +
@@ -109,6 +119,41 @@ std::vector<ShardFile> ShardsOfOneRun(const fs::path& folder, const std::string&
                            std::to_string(run.second) + " has not finished (run it again)");
     }
     shards.push_back(it->second);
+  }
+  return shards;
+}
+
+std::vector<nlohmann::json> ReadJsonShards(const fs::path& folder, const std::string& prefix,
+                                           const std::string& suffix, const std::string& inner,
+                                           const std::string& format, int version,
+                                           const std::vector<std::string>& same) {
+  std::vector<nlohmann::json> shards;
+  for (const ShardFile& f : ShardsOfOneRun(folder, prefix, suffix)) {
+    const fs::path file = inner.empty() ? f.path : f.path / inner;
+    const std::string kind =
+        (std::string("aeiou").find(prefix[0]) == std::string::npos ? "a " : "an ") + prefix +
+        " shard";
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(ReadTextFile(file));
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(file, "is not " + kind + ": " + e.what());
+    }
+    if (!j.is_object() || j.value("format", "") != format || j.value("version", 0) != version) {
+      throw InputError(file, "is not " + kind + " of version " + std::to_string(version));
+    }
+    bool ours = j.value("run", "") == f.run && j.value("shard", -1) == int64_t{f.index} &&
+                j.value("of", -1) == int64_t{f.count};
+    for (const std::string& key : same) {
+      ours = ours && j.contains(key) && (shards.empty() || j[key] == shards[0][key]);
+    }
+    if (!ours) {
+      throw InputError(file, "is not shard " + std::to_string(f.index) + " of " +
+                                 std::to_string(f.count) +
+                                 " of the run its name says (other options, other input, or "
+                                 "renamed)");
+    }
+    shards.push_back(std::move(j));
   }
   return shards;
 }

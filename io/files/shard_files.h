@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,10 @@ struct ShardFile {
   uint32_t index = 0, count = 0;
 };
 
+// The name of a run: 16 hex digits of a hash of `what`, the text of everything its result follows
+// from.
+std::string RunNameOf(const std::string& what);
+
 std::string ShardFileName(const std::string& prefix, const std::string& run, Shard shard,
                           const std::string& suffix);
 
@@ -35,5 +40,14 @@ std::string ShardFileName(const std::string& prefix, const std::string& run, Sha
 // run; temporary files do not count).
 std::vector<ShardFile> ShardsOfOneRun(const std::filesystem::path& folder,
                                       const std::string& prefix, const std::string& suffix);
+
+// The JSON shard files of one run (ShardsOfOneRun), each parsed and checked: its "format" and
+// "version" are `format` and `version`, its "run", "shard" and "of" are what its name says, and
+// each member named in `same` equals the first shard's. `inner` names the JSON file inside a shard
+// that is a folder ("" when the shard is the file). InputError naming the shard otherwise.
+std::vector<nlohmann::json> ReadJsonShards(const std::filesystem::path& folder,
+                                           const std::string& prefix, const std::string& suffix,
+                                           const std::string& inner, const std::string& format,
+                                           int version, const std::vector<std::string>& same);
 
 }  // namespace tessera

@@ -86,12 +86,12 @@ add_test(NAME evaluate_shards_merge_to_the_unsharded_experiment
 set_tests_properties(evaluate_shards_merge_to_the_unsharded_experiment PROPERTIES
                      LABELS "app;slow" FIXTURES_REQUIRED tiny_project TIMEOUT 900)
 
-# ... and the evaluation pipeline through a one-node Slurm: array jobs with afterok merges.
-add_test(NAME evaluate_through_slurm_equals_the_unsharded_run
+# ... and the evaluation pipeline and synth through a one-node Slurm: array jobs with afterok merges.
+add_test(NAME evaluate_and_synth_through_slurm_equal_the_unsharded_runs
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_slurm_evaluate.sh $<TARGET_FILE:tessera>
                  ${TESSERA_TINY_PROJECT_DIR} ${CMAKE_SOURCE_DIR}
                  ${CMAKE_BINARY_DIR}/test_data/slurm_evaluate)
-set_tests_properties(evaluate_through_slurm_equals_the_unsharded_run PROPERTIES
+set_tests_properties(evaluate_and_synth_through_slurm_equal_the_unsharded_runs PROPERTIES
                      LABELS "app;slow" FIXTURES_REQUIRED tiny_project SKIP_RETURN_CODE 77
                      RESOURCE_LOCK slurm TIMEOUT 900)
 
@@ -110,3 +110,19 @@ tessera_target_warnings(tessera_detect_test)
 add_dependencies(tessera_detect_test tessera)
 gtest_discover_tests(tessera_detect_test DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS app FIXTURES_REQUIRED detect_project)
+
+# Issue 17: synth, export and detect as shards, merged, equal to the unsharded run.
+add_test(NAME synth_shards_merge_to_the_unsharded_folder
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_synth_shards.sh $<TARGET_FILE:tessera>
+                 ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test_data/synth_shards)
+set_tests_properties(synth_shards_merge_to_the_unsharded_folder PROPERTIES LABELS app TIMEOUT 600)
+add_test(NAME export_shards_merge_to_the_unsharded_file
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_export_shards.sh $<TARGET_FILE:tessera>
+                 ${TESSERA_TINY_PROJECT_DIR} ${CMAKE_BINARY_DIR}/test_data/export_shards)
+set_tests_properties(export_shards_merge_to_the_unsharded_file PROPERTIES
+                     LABELS app FIXTURES_REQUIRED tiny_project TIMEOUT 600)
+add_test(NAME detect_shards_merge_to_the_unsharded_project
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_detect_shards.sh $<TARGET_FILE:tessera>
+                 ${TESSERA_DETECT_PROJECT_DIR} ${CMAKE_BINARY_DIR}/test_data/detect_shards)
+set_tests_properties(detect_shards_merge_to_the_unsharded_project PROPERTIES
+                     LABELS app FIXTURES_REQUIRED detect_project TIMEOUT 600)

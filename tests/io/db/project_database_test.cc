@@ -159,6 +159,41 @@ TEST(ProjectDatabase, OlderSchemaReadsFromAMigratedCopyAndLeavesTheFile) {
   EXPECT_FALSE(HasSideFiles(path));
 }
 
+// Shards read a project as an immutable snapshot (docs/scaling.md): no -wal or -shm files, no
+// writes, an older schema migrated in memory, and a project with a write-ahead log refused.
+TEST(ProjectDatabase, SnapshotReadsWithoutSideFilesAndRefusesAProjectInUse) {
+  TempDir dir;
+  const auto path = dir / "p #1?.db";  // characters a file: URI must escape
+  ProjectDatabase::Create(path);
+  ProjectDatabase::Open(path, ProjectDatabase::Access::kWrite).AddAnnotator("ann");
+  const std::string before = ReadFileBytes(path);
+  {
+    auto db = ProjectDatabase::Open(path, ProjectDatabase::Access::kSnapshot);
+    EXPECT_EQ(db.Summary().annotators, 1);
+    EXPECT_FALSE(HasSideFiles(path));
+    EXPECT_THROW(db.AddAnnotator("other"), std::logic_error);
+  }
+  EXPECT_EQ(ReadFileBytes(path), before);
+  {
+    const auto writer = ProjectDatabase::Open(path, ProjectDatabase::Access::kWrite);
+    writer.Summary();
+    ASSERT_TRUE(fs::exists(path.string() + "-wal"));  // a reader of a WAL project makes one
+    EXPECT_NE(InputErrorOf([&] {
+                ProjectDatabase::Open(path, ProjectDatabase::Access::kSnapshot);
+              }).find("write-ahead log"),
+              std::string::npos);
+  }
+  const auto old = dir / "old.db";
+  testing::CreateProjectAtVersion(old, 1);
+  auto db = ProjectDatabase::Open(old, ProjectDatabase::Access::kSnapshot);
+  EXPECT_EQ(db.SchemaVersion(), 1);
+  EXPECT_TRUE(db.VoteHistory("nobody").empty());
+  EXPECT_NE(InputErrorOf([&] {
+              ProjectDatabase::Open(dir / "none.db", ProjectDatabase::Access::kSnapshot);
+            }).find("no such project file"),
+            std::string::npos);
+}
+
 TEST(ProjectDatabase, OlderSchemaIsMigratedByTheFirstWrite) {
   TempDir dir;
   const auto path = dir / "old.db";
