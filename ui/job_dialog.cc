@@ -141,6 +141,7 @@ bool JobDialog::Start() {
       if (o.required && text.empty()) throw InputError(o.name, "is required");
       o.assign(text);
     }
+    if (job_.check) job_.check();
   } catch (const std::exception& e) {
     output_->setPlainText(ErrorLineOf(e));
     return false;

@@ -179,6 +179,7 @@ EvaluateShardResult RunEvaluateShard(const EvaluateOptions& options, ProgressSin
   const auto start = std::chrono::steady_clock::now();
   MakeFolders(options.shard_dir);
   const std::unique_ptr<TrainingData> data = OpenEvaluationData(options);
+  data->dataset_hash(options.shard_dir);  // read once for all the shards (docs/scaling.md)
   EvaluatePlan plan = PlanEvaluation(options, *data);
   Evaluation evaluation(options, *data, plan.cells, progress, stop);
   const std::vector<EvalItem> all = evaluation.Items(plan.rounds);
@@ -240,7 +241,7 @@ EvaluateResult RunMergeEvaluate(const MergeEvaluateOptions& merge, ProgressSink&
   EvaluatePlan plan = PlanEvaluation(options, *data);
   const Evaluation evaluation(options, *data, plan.cells, progress, {});
   const std::vector<EvalItem> items = evaluation.Items(plan.rounds);
-  if (RunName(ResultOptions(options), data->dataset_hash(), items.size()) !=
+  if (RunName(ResultOptions(options), data->dataset_hash(merge.shard_dir), items.size()) !=
       shards[0]["run"].get<std::string>()) {
     throw InputError(options.dataset, "is not the dataset the shards in " +
                                           merge.shard_dir.string() + " ran on (it has changed)");

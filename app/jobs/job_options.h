@@ -93,6 +93,9 @@ std::vector<std::string> SplitCommas(const std::string& text);  // at commas; ""
 struct JobRun {
   std::string title;  // "Export"
   JobOptions options;
+  // Checks the options as assigned, before the run starts (InputError naming the one that is
+  // wrong); empty when the job's options have no Check().
+  std::function<void()> check;
   std::function<std::vector<std::string>(ProgressSink&, std::stop_token)> run;
 };
 
@@ -105,6 +108,7 @@ JobRun MakeJobRun(std::string title, Options initial, void (*describe)(Options&,
   JobRun job;
   job.title = std::move(title);
   describe(*options, job.options);
+  if constexpr (requires { options->Check(); }) job.check = [options] { options->Check(); };
   job.run = [options, run](ProgressSink& progress, std::stop_token stop) {
     return run(*options, progress, stop);
   };

@@ -107,8 +107,8 @@ PreprocessOptions TrainingData::Preprocessing(bool scaled) const {
   return preprocessing;
 }
 
-const std::string& TrainingData::dataset_hash() {
-  if (hash_.empty()) hash_ = FileContentHash(dataset_path_);
+const std::string& TrainingData::dataset_hash(const std::filesystem::path& memo_dir) {
+  if (hash_.empty()) hash_ = FileContentHash(dataset_path_, memo_dir);
   return hash_;
 }
 

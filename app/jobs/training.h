@@ -43,7 +43,9 @@ class TrainingData {
   std::filesystem::path MatrixShard(bool scaled, Shard shard,
                                     const std::filesystem::path& shard_dir, ProgressSink& progress,
                                     const std::stop_token& stop);
-  const std::string& dataset_hash();  // content hash, computed once
+  // Content hash, computed once; `memo_dir` (a shard folder) keeps it for other processes
+  // (FileContentHash).
+  const std::string& dataset_hash(const std::filesystem::path& memo_dir = {});
 
   // The protocol's view of the samples (person, subject, sequence, frame, distance).
   const std::vector<EvalSample>& eval_samples() const { return eval_samples_; }

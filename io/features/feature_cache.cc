@@ -42,8 +42,7 @@ constexpr char kMagic[8] = {'T', 'E', 'S', 'S', 'F', 'E', 'A', 'T'};
 // Bump when the layout or the value of any feature changes: older files are then rebuilt.
 constexpr uint32_t kLayoutVersion = 2;  // 2: features from exact sums on the 2^-20 m grid
 constexpr uint64_t kFixedHeaderBytes = 48;
-constexpr uint64_t kPage = 4096;  // the matrix starts on a page boundary on any usual system
-constexpr size_t kHashBlockBytes = size_t{4} << 20;
+constexpr uint64_t kPage = 4096;    // the matrix starts on a page boundary on any usual system
 constexpr size_t kCloudBlock = 32;  // clouds per DatasetReader::Clouds call
 
 std::string ErrnoText(int error) { return std::strerror(error); }
@@ -175,23 +174,6 @@ bool HeaderMatches(int fd, const Expected& e) {
 }
 
 }  // namespace
-
-std::string FileContentHash(const fs::path& path) {
-  const Fd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
-  if (fd.get() < 0) throw InputError(path, "cannot open: " + ErrnoText(errno));
-  std::vector<char> block(kHashBlockBytes);
-  uint32_t crc = 0;
-  uint64_t size = 0;
-  for (;;) {
-    const ssize_t n = ::read(fd.get(), block.data(), block.size());
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) throw InputError(path, "cannot read: " + ErrnoText(errno));
-    if (n == 0) break;
-    crc = libdeflate_crc32(crc, block.data(), static_cast<size_t>(n));
-    size += static_cast<uint64_t>(n);
-  }
-  return "crc32:" + Hex(crc, 8) + ",bytes:" + std::to_string(size);
-}
 
 class FeatureCache::Impl {
  public:
@@ -518,7 +500,7 @@ fs::path FeatureCache::BuildShard(const fs::path& dataset_path, const DatasetRea
   const std::vector<uint32_t> samples = SelectedRows(dataset, options);
   MakeCacheFolder(shard_dir);
   const std::string key =
-      CacheKey(FileContentHash(dataset_path), set, preprocessing, options.samples);
+      CacheKey(FileContentHash(dataset_path, shard_dir), set, preprocessing, options.samples);
   const uint64_t total = samples.size();
   const uint64_t first = ShardStart(shard, total, shard.index);
   const uint64_t end = ShardStart(shard, total, shard.index + 1);

@@ -13,12 +13,11 @@
 #include "core/tessellation/tessellation.h"
 #include "core/util/progress.h"
 #include "io/dataset/dataset_file.h"
+#include "io/files/content_hash.h"
 #include "io/files/shard_files.h"
 
 namespace tessera {
 
-// Content hash of a file (hex, with its size), for cache keys and model provenance.
-std::string FileContentHash(const std::filesystem::path& path);
 
 // The full feature matrix of a dataset file (every sample × every column of FeatureColumn,
 // before any filtering), cached on disk and memory-mapped so rounds, attributes and feature sets

@@ -1,4 +1,5 @@
 target_sources(tessera_io PRIVATE
+  content_hash.cc
   detector_model_file.cc
   model_file.cc
   output_file.cc
