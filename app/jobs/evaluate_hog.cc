@@ -2,6 +2,10 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/util/error.h"
+#include "io/features/hog_table_file.h"
+#include "io/files/shard_files.h"
+
 namespace tessera {
 
 HogTable ComputeHogTable(const DatasetReader& dataset, const std::vector<uint32_t>& rows,
@@ -18,6 +22,35 @@ HogTable ComputeHogTable(const DatasetReader& dataset, const std::vector<uint32_
     const std::vector<float> descriptor = HogFeatures(sample.crop_rgb, sample.crop_depth);
     cv::Mat(descriptor, false).reshape(1, 1).copyTo(table.features.row(static_cast<int>(k)));
     table.index[rows[k]] = static_cast<int>(k);
+  }
+  return table;
+}
+
+HogTable CachedHogTable(TrainingData& data, const std::vector<uint32_t>& rows,
+                        ProgressSink& progress, const std::stop_token& stop) {
+  if (rows.empty()) return ComputeHogTable(data.dataset(), rows, progress, stop);
+  const int columns = 2 * HogDescriptorLength();
+  const std::string row_bytes(reinterpret_cast<const char*>(rows.data()),
+                              rows.size() * sizeof(uint32_t));
+  // Bump the version when HogFeatures changes a value: older files are then computed again.
+  const std::string key = "tessera HOG descriptors, version 1\ndataset " + data.dataset_hash() +
+                          "\ncolumns " + std::to_string(columns) + "\nrows " +
+                          std::to_string(rows.size()) + " " + RunNameOf(row_bytes) + "\n";
+  const std::filesystem::path path = HogTableFilePath(data.options().cache_dir, key);
+  if (std::optional<HogTableFile> file =
+          ReadHogTableFile(path, key, static_cast<int>(rows.size()), columns)) {
+    HogTable table;
+    table.available = file->available;
+    table.features = file->features;
+    table.index.assign(data.dataset().size(), -1);
+    for (size_t k = 0; k < rows.size(); ++k) table.index[rows[k]] = static_cast<int>(k);
+    return table;
+  }
+  HogTable table = ComputeHogTable(data.dataset(), rows, progress, stop);
+  try {
+    WriteHogTableFile(path, key, {table.features, table.available});
+  } catch (const InputError&) {
+    // A cache that cannot be written only costs the next run the time to compute it again.
   }
   return table;
 }

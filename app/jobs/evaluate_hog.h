@@ -5,6 +5,7 @@
 #include <stop_token>
 #include <vector>
 
+#include "app/jobs/training.h"
 #include "core/evaluation/hog_baseline.h"
 #include "core/evaluation/protocol.h"
 #include "core/util/progress.h"
@@ -21,6 +22,11 @@ struct HogTable {
 
 HogTable ComputeHogTable(const DatasetReader& dataset, const std::vector<uint32_t>& rows,
                          ProgressSink& progress, const std::stop_token& stop);
+// The same table, read from the feature cache folder when a run before kept it there, else
+// computed and kept (docs/feature_cache.md, HOG descriptors): the shards of an evaluation and
+// the evaluations after the first compute no HOG descriptor.
+HogTable CachedHogTable(TrainingData& data, const std::vector<uint32_t>& rows,
+                        ProgressSink& progress, const std::stop_token& stop);
 
 // C chosen by folds of whole subjects on the training rows only.
 HogSvm TrainHogOnRows(const HogTable& table, const std::vector<EvalSample>& samples,

@@ -129,20 +129,6 @@ std::vector<EvalItem> Evaluation::Items(const std::vector<std::vector<EvalRound>
   return items;
 }
 
-std::vector<uint32_t> Evaluation::HogRows(const std::vector<EvalItem>& items,
-                                          const std::vector<std::vector<EvalRound>>& rounds) const {
-  std::vector<uint32_t> rows;
-  for (const EvalItem& item : items) {
-    if (trainings_[item.training].method != "hog") continue;
-    const EvalRound& round = rounds[item.run][item.round];
-    rows.insert(rows.end(), round.train.begin(), round.train.end());
-    rows.insert(rows.end(), round.test.begin(), round.test.end());
-  }
-  std::sort(rows.begin(), rows.end());
-  rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
-  return rows;
-}
-
 void Evaluation::Prepare(const std::vector<EvalItem>& items,
                          const std::vector<uint32_t>& hog_rows) {
   std::vector<bool> used(trainings_.size(), false);
@@ -156,7 +142,7 @@ void Evaluation::Prepare(const std::vector<EvalItem>& items,
       hog = true;
     }
   }
-  if (hog) hog_ = ComputeHogTable(data_.dataset(), hog_rows, progress_, stop_);
+  if (hog) hog_ = CachedHogTable(data_, hog_rows, progress_, stop_);
 }
 
 void Evaluation::RunItem(const EvalItem& item, const std::vector<std::vector<EvalRound>>& rounds,

@@ -57,9 +57,6 @@ class Evaluation {
   std::vector<EvalItem> Items(const std::vector<std::vector<EvalRound>>& rounds) const;
   // The feature matrices the items' trainings read, and the HOG descriptors of `hog_rows`.
   void Prepare(const std::vector<EvalItem>& items, const std::vector<uint32_t>& hog_rows);
-  // The rows a HOG table must hold for `items`.
-  std::vector<uint32_t> HogRows(const std::vector<EvalItem>& items,
-                                const std::vector<std::vector<EvalRound>>& rounds) const;
   // Trains and scores one item into `run` (the item's attribute) and `predictions`.
   void RunItem(const EvalItem& item, const std::vector<std::vector<EvalRound>>& rounds,
                AttributeRun& run, std::vector<PredictionRow>& predictions);

@@ -185,7 +185,9 @@ EvaluateShardResult RunEvaluateShard(const EvaluateOptions& options, ProgressSin
   const std::vector<EvalItem> all = evaluation.Items(plan.rounds);
   std::vector<EvalItem> mine;
   for (size_t j = shard.index; j < all.size(); j += shard.count) mine.push_back(all[j]);
-  evaluation.Prepare(mine, evaluation.HogRows(mine, plan.rounds));
+  // The HOG rows of the whole run: their descriptors are computed once into the cache, by the
+  // first shard that needs them (or the unsharded run), and read by the others (docs/scaling.md).
+  evaluation.Prepare(mine, data->rows());
   json results = json::array();
   for (size_t k = 0; k < mine.size(); ++k) {
     progress.Report("evaluating", static_cast<int64_t>(k), static_cast<int64_t>(mine.size()));

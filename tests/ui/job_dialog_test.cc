@@ -188,6 +188,27 @@ class JobDialogTest : public QObject {
     QCOMPARE(Bytes(project), before);
   }
 
+  // The export dialog with --shard: a shard file of the frames, the project read as a snapshot
+  // and left unchanged, with no write-ahead log beside it.
+  void exportsAShardWithoutWritingTheProject() {
+    const fs::path tiny = TESSERA_TINY_PROJECT_DIR;
+    if (!fs::exists(tiny / "complete")) QFAIL("the tiny_project fixture did not run");
+    const fs::path project = fs::path(dir_->path().toStdString()) / "export_shard.db";
+    fs::copy_file(tiny / "project.db", project);
+    const std::string before = Bytes(project);
+    const fs::path shards = fs::path(dir_->path().toStdString()) / "export_shards";
+    tessera::ui::JobDialog dialog(tessera::MakeExportJob(project));
+    SetText(dialog, "--shard", "0/2");
+    SetText(dialog, "--shard-dir", QString::fromStdString(shards.string()));
+    QSignalSpy finished(&dialog, &tessera::ui::JobDialog::finished);
+    QVERIFY(dialog.Start());
+    QVERIFY(finished.wait(120000));
+    QVERIFY2(dialog.succeeded(), qPrintable(dialog.resultText()));
+    QVERIFY2(dialog.resultText().contains(".shard-0-of-2.h5: "), qPrintable(dialog.resultText()));
+    QCOMPARE(Bytes(project), before);
+    QVERIFY(!fs::exists(project.string() + "-wal"));
+  }
+
   // Cancel as the first progress report arrives: the job stops before it has written anything.
   void cancelLeavesNoFileAndTheProjectAsItWas() {
     const std::string before = Bytes(project_);

@@ -1,6 +1,6 @@
 # tests for io/files
 tessera_add_test(io_files_test
-  SOURCES srl_yaml_model_test.cc temporary_files_test.cc
+  SOURCES content_hash_test.cc srl_yaml_model_test.cc temporary_files_test.cc
   LIBS tessera_io
   LABELS io
 )
