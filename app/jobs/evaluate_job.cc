@@ -225,6 +225,11 @@ void EvaluateOptions::Check() const {
   learner.Check();
   data.box.Check();
   CheckShardOptions(shard, shard_dir);
+  // The shards of a run share the feature matrices and the HOG descriptors through the cache; the
+  // default is a folder of each node's own (docs/scaling.md).
+  if (!shard.empty() && data.cache_dir.empty())
+    throw InputError("--cache",
+                     "a shard needs the feature cache on storage all shards see: give --cache DIR");
 }
 
 void CheckEvaluateOptions(const EvaluateOptions& options) {

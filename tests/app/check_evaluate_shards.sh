@@ -55,5 +55,6 @@ printf 'x' >>tiny.h5
 refuses "tiny.h5" merge --shard-dir shards3 --name changed
 [ "$(md5sum p.db)" = "$before" ] || fail "a refused merge changed the project"
 refuses "needs --shard-dir" "$tessera" evaluate "${options[@]}" --shard 0/2
+refuses "give --cache DIR" "$tessera" evaluate --dataset tiny.h5 --shard 0/2 --shard-dir s
 echo "shards of another run, a renamed or cut shard, a changed dataset and a taken name are refused"
 cd / && rm -rf "$out"
