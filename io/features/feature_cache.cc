@@ -31,6 +31,7 @@
 #include "core/util/worker_pool.h"
 #include "io/files/shard_files.h"
 #include "io/files/temporary_files.h"
+#include "io/files/unique_fd.h"
 
 namespace tessera {
 namespace fs = std::filesystem;
@@ -46,22 +47,6 @@ constexpr uint64_t kPage = 4096;    // the matrix starts on a page boundary on a
 constexpr size_t kCloudBlock = 32;  // clouds per DatasetReader::Clouds call
 
 std::string ErrnoText(int error) { return std::strerror(error); }
-
-// Closes a file descriptor when it goes away.
-class Fd {
- public:
-  explicit Fd(int fd) : fd_(fd) {}
-  ~Fd() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  Fd(const Fd&) = delete;
-  Fd& operator=(const Fd&) = delete;
-  int get() const { return fd_; }
-  int Release() { return std::exchange(fd_, -1); }
-
- private:
-  int fd_;
-};
 
 std::string Hex(uint64_t value, int digits) {
   std::string text(static_cast<size_t>(digits), '0');
@@ -194,7 +179,7 @@ class FeatureCache::Impl {
 };
 
 bool FeatureCache::Impl::TryOpen(const Expected& e) {
-  const Fd fd(::open(e.path.c_str(), O_RDONLY | O_CLOEXEC));
+  const UniqueFd fd(::open(e.path.c_str(), O_RDONLY | O_CLOEXEC));
   if (fd.get() < 0 || !HeaderMatches(fd.get(), e)) return false;
   void* mapped = ::mmap(nullptr, e.Bytes(), PROT_READ, MAP_SHARED, fd.get(), 0);
   if (mapped == MAP_FAILED) {
@@ -328,7 +313,7 @@ void ComputeRows(const BuildInputs& in, int fd, uint64_t data_offset, const fs::
 // renames it when complete (docs/feature_cache.md, Opening and building).
 using RowWriter = std::function<void(int fd, uint64_t data_offset)>;
 void WriteCacheFile(const fs::path& temp, const Expected& e, const RowWriter& write_rows) {
-  Fd fd(::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644));
+  UniqueFd fd(::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644));
   if (fd.get() < 0) {
     throw InputError(temp.parent_path(),
                      "cannot create the feature cache in this folder: " + ErrnoText(errno));
@@ -509,7 +494,7 @@ fs::path FeatureCache::BuildShard(const fs::path& dataset_path, const DatasetRea
   e.path = shard_dir / ShardFileName("features", KeyHash(key), shard, ".f32cache");
   e.rows = end - first;
   e.columns = FeatureColumnCount(set);
-  const Fd existing(::open(e.path.c_str(), O_RDONLY | O_CLOEXEC));
+  const UniqueFd existing(::open(e.path.c_str(), O_RDONLY | O_CLOEXEC));
   if (existing.get() >= 0 && HeaderMatches(existing.get(), e)) return e.path;
   const std::vector<uint32_t> slice(samples.begin() + static_cast<std::ptrdiff_t>(first),
                                     samples.begin() + static_cast<std::ptrdiff_t>(end));
@@ -520,7 +505,7 @@ fs::path FeatureCache::BuildShard(const fs::path& dataset_path, const DatasetRea
 fs::path FeatureCache::MergeShards(const fs::path& shard_dir, const fs::path& cache_dir) {
   const std::vector<ShardFile> shards = ShardsOfOneRun(shard_dir, "features", ".f32cache");
   const auto count = static_cast<uint32_t>(shards.size());
-  std::deque<Fd> files;  // Fd does not move
+  std::deque<UniqueFd> files;  // UniqueFd does not move
   std::vector<FileHeader> headers;
   std::string key;  // of the whole file
   uint64_t total = 0;

@@ -15,6 +15,7 @@
 #include "core/util/error.h"
 #include "io/files/output_file.h"
 #include "io/files/shard_files.h"
+#include "io/files/unique_fd.h"
 
 namespace tessera {
 namespace {
@@ -87,24 +88,10 @@ void WriteMemoFile(const fs::path& file, const std::string& text) {
   }
 }
 
-class HashedFd {
- public:
-  explicit HashedFd(int fd) : fd_(fd) {}
-  ~HashedFd() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  HashedFd(const HashedFd&) = delete;
-  HashedFd& operator=(const HashedFd&) = delete;
-  int get() const { return fd_; }
-
- private:
-  int fd_;
-};
-
 }  // namespace
 
 std::string FileContentHash(const fs::path& path, const fs::path& memo_dir) {
-  const HashedFd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
+  const UniqueFd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
   if (fd.get() < 0) throw InputError(path, "cannot open: " + HashErrnoText(errno));
   const std::optional<std::string> identity = IdentityOf(path, fd.get());
   if (!identity) return ReadAndHash(path, fd.get());

@@ -30,13 +30,7 @@ done
 mkdir killed
 cp shards3/*shard-0-of-3* shards3/*shard-2-of-3* killed/
 "$tessera" export --project project.db -q --shard 1/3 --shard-dir killed --threads 1 --gzip 9 &
-writer=$!
-for ((i = 0; i < 400; ++i)); do
-  compgen -G "killed/.*shard-1-of-3*" >/dev/null && break
-  sleep 0.01
-done
-kill -9 "$writer" 2>/dev/null || true
-wait "$writer" 2>/dev/null || true
+kill_when "killed/.*shard-1-of-3*" $!
 compgen -G "killed/.*shard-1-of-3*" >/dev/null || fail "the killed shard left no temporary file"
 refuses "shard 1 of 3 has not finished" "$tessera" merge export --shard-dir killed killed.h5
 shard --shard 1/3 --shard-dir killed

@@ -27,13 +27,7 @@ mkdir killed
 cp shards3/*shard-0-of-3* shards3/*shard-2-of-3* killed/
 "$tessera" features-cache --dataset "$dataset" --cache whole --shard 1/3 --shard-dir killed \
   --threads 1 -q >/dev/null &
-writer=$!
-for ((i = 0; i < 200; ++i)); do
-  compgen -G "killed/.*partial*" >/dev/null && break
-  sleep 0.05
-done
-kill -9 "$writer" 2>/dev/null || true
-wait "$writer" 2>/dev/null || true
+kill_when "killed/.*partial*" $!
 compgen -G "killed/.*partial*" >/dev/null || fail "the killed shard left no temporary file"
 refuses "shard 1 of 3 has not finished" "$tessera" merge features-cache --shard-dir killed \
   --cache merged3

@@ -28,13 +28,7 @@ rm -rf merged3
 mkdir killed
 cp -r shards3/*shard-0-of-3 shards3/*shard-2-of-3 killed/
 "$tessera" synth --config "$config" -q --shard 1/3 --shard-dir killed --threads 1 &
-writer=$!
-for ((i = 0; i < 400; ++i)); do
-  compgen -G "killed/*.partial/recordings/*" >/dev/null && break
-  sleep 0.01
-done
-kill -9 "$writer" 2>/dev/null || true
-wait "$writer" 2>/dev/null || true
+kill_when "killed/*.partial/recordings/*" $!
 compgen -G "killed/*.partial" >/dev/null || fail "the killed shard left no partial folder"
 refuses "shard 1 of 3 has not finished" "$tessera" merge synth --shard-dir killed --out merged
 synth --shard 1/3 --shard-dir killed

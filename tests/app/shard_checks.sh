@@ -15,6 +15,18 @@ refuses() {
   grep -qF -- "$expected" err.txt || fail "$* said '$(cat err.txt)', not '$expected'"
 }
 
+# kill_when GLOB PID: kills PID outright as soon as a file matching GLOB exists (a shard in the
+# middle of its work), or after 4 s, and reaps it.
+kill_when() {
+  local glob=$1 pid=$2
+  for ((i = 0; i < 400; ++i)); do
+    compgen -G "$glob" >/dev/null && break
+    sleep 0.01
+  done
+  kill -9 "$pid" 2>/dev/null || true
+  wait "$pid" 2>/dev/null || true
+}
+
 # same_experiment DB A B: experiment B of the project DB stores what A does: its kind, options
 # and results, and every prediction in the same order.
 same_experiment() {
