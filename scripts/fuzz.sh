@@ -5,6 +5,8 @@
 # stops the run with the target's name and the input saved as
 # build/sanitize/fuzz/findings/<target>/crash-*; keep it under
 # tests/fuzz/regressions/<target>/ once fixed, and every later run replays it first.
+# FUZZ_SEED=N fixes libFuzzer's seed, so that a short run (the test command's 5 s per target)
+# explores the same inputs every time; unset, every run explores new ones.
 # Usage: scripts/fuzz.sh [SECONDS] [TARGET...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -57,7 +59,8 @@ for t in "${targets[@]}"; do
   echo "fuzz: $t for ${seconds}s"
   "$bin/$t"_fuzz -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
     -malloc_limit_mb="$malloc_limit" -max_len="$max_len" -detect_leaks="$leaks" \
-    -print_final_stats=1 -artifact_prefix="$work/findings/$t/" "$corpus" 2>"$work/$t.log" ||
+    ${FUZZ_SEED:+-seed="$FUZZ_SEED"} -print_final_stats=1 -artifact_prefix="$work/findings/$t/" \
+    "$corpus" 2>"$work/$t.log" ||
     { tail -40 "$work/$t.log" >&2
       echo "fuzz: $t found a fault, see $work/$t.log and $work/findings/$t/" >&2; exit 1; }
   grep -E "stat::number_of_executed_units|stat::peak_rss_mb" "$work/$t.log" | sed "s/^/fuzz: $t: /"
