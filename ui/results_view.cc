@@ -83,7 +83,8 @@ ResultsView::ResultsView(const ProjectSession& session, QWidget* parent)
   tables_layout->addWidget(
       new QLabel("Fig. 3: accuracy on sequence 1 (mean ± std over the rounds)"));
   tables_layout->addWidget(fig3_, 1);
-  tables_layout->addWidget(new QLabel("Fig. 4: accuracy per training subset"));
+  tables_layout->addWidget(
+      new QLabel("Fig. 4: accuracy per subset, of one model per round trained on sequences 1-4"));
   tables_layout->addWidget(fig4_, 2);
 
   auto* charts = new QWidget(this);

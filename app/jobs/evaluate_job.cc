@@ -92,16 +92,19 @@ std::vector<EvalCell> GridCells(const std::string& grid) {
     cells.push_back(cell);
   };
   if (grid == "demo") {
-    for (Subset s : kAllSubsets) add("ours", "ycbcr", s);
-    for (Subset s : kAllSubsets) add("hog", "", s);
-    // The geometry-only baseline on sequence 1, so the report can say whether colour helps.
+    // Y'CbCr and HOG on sequence 1 (Fig. 3) and on Fig. 4's subsets, and the geometry-only
+    // baseline on sequence 1, so the report can say whether the paper's ordering holds.
+    add("ours", "ycbcr", Subset::kSequence1);
+    for (Subset s : kFig4Subsets) add("ours", "ycbcr", s);
+    add("hog", "", Subset::kSequence1);
+    for (Subset s : kFig4Subsets) add("hog", "", s);
     add("ours", "baseline", Subset::kSequence1);
   } else if (grid == "paper") {
     for (const char* f : {"baseline", "extents", "scaling", "rgb", "hsv", "ycbcr"}) {
       add("ours", f, Subset::kSequence1);
     }
     add("hog", "", Subset::kSequence1);
-    for (Subset s : kAllSubsets) {
+    for (Subset s : kFig4Subsets) {
       add("hog", "", s);
       add("ours", "baseline", s);
       add("ours", "ycbcr", s);
@@ -118,8 +121,8 @@ void DescribeEvaluateOptions(EvaluateOptions& o, JobOptions& out) {
   out.Strings("--attributes", o.attributes, "attributes, comma-separated (default: all)");
   out.Integer("--rounds", o.protocol.rounds, "rounds of random sub-sampling");
   out.Choice("--grid", o.grid, {"demo", "paper"},
-             "demo (ours with Y'CbCr and HOG on the four subsets, the baseline on sequence 1) or "
-             "paper (Fig. 3-5)");
+             "demo (ours with Y'CbCr and HOG on sequence 1 and Fig. 4's subsets, the baseline on "
+             "sequence 1) or paper (Fig. 3-5)");
   out.Text("--name", o.name, "experiment name (default evaluate-<UTC time>)");
   out.Integer("--seed", o.protocol.seed, "seed of the splits and balancing");
   out.Integer("--frame-step", o.protocol.frame_step, "keep every N-th frame of sequences 2-4");

@@ -51,7 +51,17 @@ json SummaryJson(const std::vector<CellRound>& rounds) {
     if (s.n == 0) return json(nullptr);
     return json{{"mean", s.mean}, {"std", s.std}, {"n", s.n}};
   };
+  // The paper's Fig. 4 pools its rounds' test frames (docs/evaluation.md, Subsets).
+  BinaryCounts pooled;
+  for (const CellRound& r : rounds) {
+    if (!r.skipped.empty()) continue;
+    pooled.tp += r.balanced.tp;
+    pooled.tn += r.balanced.tn;
+    pooled.fp += r.balanced.fp;
+    pooled.fn += r.balanced.fn;
+  }
   return {{"accuracy", summary([](const CellRound& r) { return r.accuracy; })},
+          {"pooled_accuracy", Number(pooled.Accuracy())},
           {"frame_ma", summary([](const CellRound& r) { return r.frames.BalancedAccuracy(); })},
           {"frame_f1", summary([](const CellRound& r) { return r.frames.F1(); })},
           {"person_accuracy", summary([](const CellRound& r) { return r.persons.Accuracy(); })},

@@ -1,6 +1,7 @@
 #include "app/jobs/evaluate_rounds.h"
 
 #include <algorithm>
+#include <iterator>
 #include <map>
 
 #include "core/features/voxel_features.h"
@@ -179,13 +180,32 @@ std::vector<uint32_t> Evaluation::TrainRows(const EvalRound& round, const Traini
 std::vector<uint32_t> Evaluation::TestRows(const EvalRound& round, const EvalCell& cell) const {
   const std::vector<EvalSample>& samples = data_.eval_samples();
   const double far = options_.protocol.far_distance;
-  if (round.listed) {  // the listed samples; of them, the far cell takes the far frames
-    if (cell.subset != Subset::kFar) return round.test;
+  if (round.listed) {  // the listed samples; of them, a Fig. 4 cell takes its subset's frames
+    if (!ScoredOnTheFullTestSet(cell.subset)) return round.test;
     return Labelled(round.test, *round.labels,
-                    [&](uint32_t row) { return samples[row].distance > far; });
+                    [&](uint32_t row) { return InTestSubset(cell.subset, samples[row], far); });
   }
   return Labelled(round.test, *round.labels,
                   [&](uint32_t row) { return InTestSubset(cell.subset, samples[row], far); });
+}
+
+std::vector<uint32_t> Evaluation::BalancedTestRows(const AttributeRun& run, const EvalCell& cell,
+                                                   const EvalRound& round,
+                                                   const std::vector<uint32_t>& test) const {
+  if (round.listed) return test;  // the lists are balanced already
+  const std::vector<int8_t>& labels = *round.labels;
+  if (!ScoredOnTheFullTestSet(cell.subset)) {
+    return BalanceByUndersampling(
+        test, labels, PartSeed(options_.protocol.seed, round.round, run.attribute, cell.subset, 2));
+  }
+  // The paper scores one balanced test set per round and reads each subset's frames off it
+  // (docs/evaluation.md, Subsets), so a subset's classes need not be even.
+  const EvalCell full{cell.method, cell.features, Subset::kSequences1To4};
+  const std::vector<uint32_t> balanced = BalancedTestRows(run, full, round, TestRows(round, full));
+  std::vector<uint32_t> share;
+  std::set_intersection(balanced.begin(), balanced.end(), test.begin(), test.end(),
+                        std::back_inserter(share));
+  return share;
 }
 
 void Evaluation::RunTraining(AttributeRun& run, const EvalRound& round, const Training& training,
@@ -275,14 +295,8 @@ void Evaluation::Score(AttributeRun& run, const EvalCell& cell, const EvalRound&
     predictions.push_back(std::move(p));
   }
   result.persons = PersonMajorityCounts(samples, test, labels, scores);
-  // The listed test set is balanced already; the far cell's share of it is balanced again.
-  const std::vector<uint32_t> balanced =
-      round.listed && cell.subset != Subset::kFar
-          ? test
-          : BalanceByUndersampling(
-                test, labels,
-                PartSeed(options_.protocol.seed, round.round, run.attribute, cell.subset, 2));
-  for (uint32_t row : balanced) result.balanced.Add(labels[row], score_of[row] > 0.0 ? 1 : 0);
+  for (uint32_t row : BalancedTestRows(run, cell, round, test))
+    result.balanced.Add(labels[row], score_of[row] > 0.0 ? 1 : 0);
   result.accuracy = result.balanced.Accuracy();
   AddDistances(run.distance_bins[cell.Key()], samples, test, scores, labels);
 }

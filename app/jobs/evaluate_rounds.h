@@ -20,8 +20,9 @@ struct EvalRound {
   int round = 0;
   std::string split;             // --splits: the key of the pair of lists
   std::optional<Subset> subset;  // --splits: the training subset of the pair; else every subset
-  // --splits: `train` and `test` are the listed samples, used as they are (no subset filter, no
-  // balancing but of the far cell's test frames). Else the two sides of the subject split.
+  // --splits: `train` and `test` are the listed samples, used as they are (no balancing; the
+  // Fig. 4 cells take their subset's share of the test list). Else the two sides of the subject
+  // split.
   bool listed = false;
   std::vector<uint32_t> train, test;
   const std::vector<int8_t>* labels = nullptr;  // the dataset's, or the lists'
@@ -82,6 +83,11 @@ class Evaluation {
   std::vector<uint32_t> TrainRows(const EvalRound& round, const Training& training,
                                   uint64_t seed) const;
   std::vector<uint32_t> TestRows(const EvalRound& round, const EvalCell& cell) const;
+  // The rows of `test` (the cell's TestRows) its accuracy is taken on: balanced by undersampling,
+  // or for a Fig. 4 subset its share of the (1)-(4) cell's balanced set.
+  std::vector<uint32_t> BalancedTestRows(const AttributeRun& run, const EvalCell& cell,
+                                         const EvalRound& round,
+                                         const std::vector<uint32_t>& test) const;
   // Trains the cell's model and returns its scorer; `voxels` gets the voxels its stumps use.
   Scorer TrainScorer(AttributeRun& run, const Training& training,
                      const std::vector<uint32_t>& train, const std::vector<int8_t>& labels,

@@ -30,7 +30,8 @@ struct Table {
   std::array<std::array<double, 4>, 3> methods;  // in %, HOG, [1], Ours
 };
 constexpr std::array<std::string_view, 3> kFig4Methods = {"hog/", "ours/baseline/", "ours/ycbcr/"};
-constexpr std::array<std::string_view, 4> kFig4Subsets = {"seq1", "seq1-3", "seq1-4", "far"};
+constexpr std::array<std::string_view, 4> kFig4SubsetKeys = {"full-seq1", "full-seq1-3", "seq1-4",
+                                                             "far"};
 constexpr std::array<Table, 5> kFig4 = {{
     {"gender", {{{78.0, 76.9, 77.0, 77.4}, {89.8, 83.7, 82.6, 85.1}, {90.4, 87.0, 86.3, 87.7}}}},
     {"long_trousers",
@@ -55,8 +56,8 @@ std::optional<double> Fig4Value(const std::string& attribute, const std::string&
   for (const Table& table : kFig4) {
     if (table.attribute != attribute) continue;
     for (size_t m = 0; m < kFig4Methods.size(); ++m) {
-      for (size_t s = 0; s < kFig4Subsets.size(); ++s) {
-        if (key == std::string(kFig4Methods[m]) + std::string(kFig4Subsets[s])) {
+      for (size_t s = 0; s < kFig4SubsetKeys.size(); ++s) {
+        if (key == std::string(kFig4Methods[m]) + std::string(kFig4SubsetKeys[s])) {
           return table.methods[m][s] / 100.0;
         }
       }

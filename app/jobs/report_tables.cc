@@ -111,7 +111,7 @@ json Fig4Json(const Experiment& e) {
   static const Method kMethods[] = {
       {"hog/", "HOG"}, {"ours/baseline/", "[1]"}, {"ours/ycbcr/", "Ours"}};
   json subsets = json::array();
-  for (Subset s : kAllSubsets) subsets.push_back({{"key", SubsetKey(s)}, {"name", SubsetName(s)}});
+  for (Subset s : kFig4Subsets) subsets.push_back({{"key", SubsetKey(s)}, {"name", SubsetName(s)}});
   json methods = json::array();
   for (const Method& m : kMethods) methods.push_back({{"prefix", m.prefix}, {"label", m.label}});
   json tables = json::array();
@@ -122,7 +122,7 @@ json Fig4Json(const Experiment& e) {
                   {"cells", json::array()},
                   {"missing", json::array()},
                   {"paper", json::array()}};
-      for (Subset s : kAllSubsets) {
+      for (Subset s : kFig4Subsets) {
         AddEntry(e, a, m.prefix + std::string(SubsetKey(s)), PaperFigure::kFig4, row);
       }
       table["rows"].push_back(std::move(row));

@@ -36,6 +36,10 @@ const char* SubsetName(Subset subset) {
       return "(1)-(4)";
     case Subset::kFar:
       return "d>0.8m";
+    case Subset::kFullSequence1:
+      return "(1)";
+    case Subset::kFullSequences1To3:
+      return "(1)-(3)";
   }
   return "?";
 }
@@ -50,6 +54,10 @@ const char* SubsetKey(Subset subset) {
       return "seq1-4";
     case Subset::kFar:
       return "far";
+    case Subset::kFullSequence1:
+      return "full-seq1";
+    case Subset::kFullSequences1To3:
+      return "full-seq1-3";
   }
   return "?";
 }
@@ -62,7 +70,12 @@ Subset SubsetFromKey(const std::string& key) {
 }
 
 Subset TrainingSubset(Subset subset) {
-  return subset == Subset::kFar ? Subset::kSequences1To4 : subset;
+  return ScoredOnTheFullTestSet(subset) ? Subset::kSequences1To4 : subset;
+}
+
+bool ScoredOnTheFullTestSet(Subset subset) {
+  return subset == Subset::kFar || subset == Subset::kFullSequence1 ||
+         subset == Subset::kFullSequences1To3;
 }
 
 bool InTrainingSubset(Subset subset, const EvalSample& sample) {
@@ -77,9 +90,17 @@ bool InTrainingSubset(Subset subset, const EvalSample& sample) {
 }
 
 bool InTestSubset(Subset subset, const EvalSample& sample, double far_distance) {
-  if (!InTrainingSubset(subset, sample)) return false;
-  // An unknown distance cannot be shown to be far, so it is left out of the far subset.
-  return subset != Subset::kFar || sample.distance > far_distance;
+  switch (subset) {
+    case Subset::kFullSequence1:
+      return InTrainingSubset(Subset::kSequence1, sample);
+    case Subset::kFullSequences1To3:
+      return InTrainingSubset(Subset::kSequences1To3, sample);
+    case Subset::kFar:
+      // An unknown distance cannot be shown to be far, so it is left out of the far subset.
+      return InTrainingSubset(subset, sample) && sample.distance > far_distance;
+    default:
+      return InTrainingSubset(subset, sample);
+  }
 }
 
 void ProtocolOptions::Check() const {

@@ -21,16 +21,36 @@ struct EvalSample {
   double distance = 0.0;  // NaN when unknown
 };
 
-// The subsets of Fig. 4: trained and tested on sequences (1), (1)-(3), (1)-(4); and the (1)-(4)
-// model tested only on frames farther than 0.8 m (the distance applies to the test side).
-enum class Subset { kSequence1, kSequences1To3, kSequences1To4, kFar };
-inline constexpr std::array<Subset, 4> kAllSubsets = {Subset::kSequence1, Subset::kSequences1To3,
-                                                      Subset::kSequences1To4, Subset::kFar};
-const char* SubsetName(Subset subset);         // "(1)", "(1)-(3)", "(1)-(4)", "d>0.8m"
-const char* SubsetKey(Subset subset);          // "seq1", "seq1-3", "seq1-4", "far"
+// The subsets of the evaluation. Fig. 3's kSequence1 is trained and tested on sequence 1. Fig. 4
+// trains one model per round on sequences (1)-(4) and scores it on the frames of each subset of
+// its one balanced test set (docs/evaluation.md, Subsets: the authors' own per-frame results give
+// this reading): kFullSequence1, kFullSequences1To3, kSequences1To4 and kFar (farther than
+// 0.8 m). kSequences1To3, trained and tested on (1)-(3), is what the official lists of sequences
+// 1-3 (fold100-104) describe; experiments before 2026-12-24 also trained their (1) cell of Fig. 4
+// on sequence 1 alone.
+enum class Subset {
+  kSequence1,
+  kSequences1To3,
+  kSequences1To4,
+  kFar,
+  kFullSequence1,
+  kFullSequences1To3
+};
+inline constexpr std::array<Subset, 6> kAllSubsets = {
+    Subset::kSequence1, Subset::kSequences1To3, Subset::kSequences1To4,
+    Subset::kFar,       Subset::kFullSequence1, Subset::kFullSequences1To3};
+// Fig. 4's columns, in the paper's order.
+inline constexpr std::array<Subset, 4> kFig4Subsets = {
+    Subset::kFullSequence1, Subset::kFullSequences1To3, Subset::kSequences1To4, Subset::kFar};
+const char* SubsetName(Subset subset);  // "(1)", "(1)-(3)", "(1)-(4)", "d>0.8m"
+// "seq1", "seq1-3", "seq1-4", "far", "full-seq1", "full-seq1-3"
+const char* SubsetKey(Subset subset);
 Subset SubsetFromKey(const std::string& key);  // throws std::invalid_argument
-// The subset whose model a subset's test side is scored with (kFar: kSequences1To4).
+// The subset whose model a subset's test side is scored with: (1)-(4) for the Fig. 4 subsets.
 Subset TrainingSubset(Subset subset);
+// Whether the subset's test frames are a share of the (1)-(4) model's balanced test set, taken
+// as they fall rather than balanced again (kFar and the kFull subsets).
+bool ScoredOnTheFullTestSet(Subset subset);
 bool InTrainingSubset(Subset subset, const EvalSample& sample);
 bool InTestSubset(Subset subset, const EvalSample& sample, double far_distance);
 

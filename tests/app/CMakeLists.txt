@@ -65,6 +65,12 @@ add_test(NAME sdk_example_classifies_a_pcd_file
 set_tests_properties(sdk_example_classifies_a_pcd_file PROPERTIES LABELS app SKIP_RETURN_CODE 77
                      TIMEOUT 300)
 
+# docs/evaluation.md, Subsets: the authors' per-frame results give Fig. 4's jacket row.
+add_test(NAME srl_authors_results_pooled_per_subset_are_fig4s_jacket_row
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_srl_results_by_subset.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(srl_authors_results_pooled_per_subset_are_fig4s_jacket_row
+                     PROPERTIES LABELS app SKIP_RETURN_CODE 77 TIMEOUT 60)
+
 # Issue 5's control check on the main job's demo set: random_label inside the binomial 99% band.
 add_test(NAME random_label_lies_in_the_binomial_band_on_the_demo_set
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_random_label_band.sh ${CMAKE_SOURCE_DIR}

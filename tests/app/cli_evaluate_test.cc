@@ -191,9 +191,11 @@ TEST_F(CliEvaluate, SplitListsAreTheRoundsAndTheirSamplesTheSets) {
   EXPECT_EQ(frames["tp"].get<size_t>() + frames["tn"].get<size_t>() + frames["fp"].get<size_t>() +
                 frames["fn"].get<size_t>(),
             test4.size());
-  EXPECT_EQ(cells["ours/ycbcr/far"]["rounds"].size(), 1u);  // the seq1-4 pair's far frames
-  EXPECT_EQ(cells["ours/ycbcr/seq1-3"]["rounds"].size(), 0u);
-  EXPECT_EQ(cells["ours/ycbcr/seq1-3"]["skipped"], "no_split_lists");
+  // The seq1-4 pair's far, (1) and (1)-(3) frames; the (1) pair is Fig. 3's.
+  for (const char* key : {"ours/ycbcr/far", "ours/ycbcr/full-seq1", "ours/ycbcr/full-seq1-3"}) {
+    ASSERT_EQ(cells[key]["rounds"].size(), 1u) << key;
+    EXPECT_EQ(cells[key]["rounds"][0]["split"], a + "/fold2000") << key;
+  }
 
   // The stored test frames of the seq1 cell are the listed ones, with the lists' labels.
   const ProjectDatabase db = ProjectDatabase::Open(project_, ProjectDatabase::Access::kRead);
@@ -207,6 +209,76 @@ TEST_F(CliEvaluate, SplitListsAreTheRoundsAndTheirSamplesTheSets) {
   }
   EXPECT_EQ(stored, expected);
   EXPECT_NE(stored.at(flipped.row), Labels(a)[static_cast<size_t>(flipped.row)]);
+}
+
+// Fig. 4 (docs/evaluation.md, Subsets): one model per round, trained on sequences 1-4, scores
+// one balanced test set; its (1), (1)-(3) and far cells are that model's scores on their shares.
+TEST_F(CliEvaluate, Fig4CellsAreTheFullModelOnItsSharesOfOneBalancedTestSet) {
+  const std::string a = AttributeWithBothClasses();
+  ASSERT_FALSE(a.empty());
+  const CliRun run = Evaluate("--json --rounds 4 --attributes " + a + " --name fig4");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const json out = json::parse(run.out);
+  using Scores = std::map<uint32_t, double>;  // sample -> score
+  std::map<std::pair<std::string, int>, Scores> scores;
+  const ProjectDatabase db = ProjectDatabase::Open(project_, ProjectDatabase::Access::kRead);
+  for (const PredictionRow& p : db.Predictions(out["experiment_id"].get<int64_t>(), a)) {
+    scores[{p.cell, static_cast<int>(p.run)}][static_cast<uint32_t>(p.sample)] = p.score;
+  }
+  const json& cells = out["results"]["attributes"][a]["cells"];
+  int compared = 0;
+  for (const json& full : cells["ours/ycbcr/seq1-4"]["rounds"]) {
+    if (full.contains("skipped")) continue;
+    const int r = full["round"].get<int>();
+    const Scores& all = scores[{"ours/ycbcr/seq1-4", r}];
+    std::set<uint32_t> all_seq1, all_seq13;
+    for (const auto& [sample, score] : all) {
+      const int sequence = contents_.samples[sample].sequence;
+      if (sequence == 1) all_seq1.insert(sample);
+      if (sequence >= 1 && sequence <= 3) all_seq13.insert(sample);
+    }
+    const std::pair<const char*, const std::set<uint32_t>*> shares[] = {
+        {"ours/ycbcr/full-seq1", &all_seq1}, {"ours/ycbcr/full-seq1-3", &all_seq13}};
+    for (const auto& [key, expected] : shares) {
+      const Scores& share = scores[{key, r}];
+      std::set<uint32_t> samples;
+      for (const auto& [sample, score] : share) {
+        samples.insert(sample);
+        EXPECT_EQ(score, all.at(sample)) << key << " round " << r;  // the same model
+      }
+      EXPECT_EQ(samples, *expected) << key << " round " << r;
+    }
+    const int64_t balanced = full["balanced_test_samples"].get<int64_t>();
+    int64_t shares_balanced = 0;
+    for (const char* key : {"ours/ycbcr/full-seq1", "ours/ycbcr/full-seq1-3"}) {
+      for (const json& share : cells[key]["rounds"]) {
+        if (share["round"] != r) continue;
+        EXPECT_LE(share["balanced_test_samples"].get<int64_t>(), balanced) << key;
+        EXPECT_GE(share["balanced_test_samples"].get<int64_t>(), shares_balanced) << key;
+        shares_balanced = share["balanced_test_samples"].get<int64_t>();
+      }
+    }
+    ++compared;
+  }
+  EXPECT_GT(compared, 0) << "no round trained the (1)-(4) model";
+  // Fig. 3's sequence-1 cell is a model of its own, trained on sequence 1.
+  EXPECT_EQ(cells["ours/ycbcr/seq1"]["rounds"].size(), 4u);
+  EXPECT_FALSE(cells.contains("ours/ycbcr/seq1-3"));
+  // The pooled accuracy is that of all rounds' balanced test frames together.
+  for (const json& cell : cells) {
+    double correct = 0.0, total = 0.0;
+    for (const json& round : cell["rounds"]) {
+      if (round.contains("skipped") || round["accuracy"].is_null()) continue;
+      const auto n = static_cast<double>(round["balanced_test_samples"].get<int64_t>());
+      correct += round["accuracy"].get<double>() * n;
+      total += n;
+    }
+    const json& pooled = cell["summary"]["pooled_accuracy"];
+    ASSERT_EQ(pooled.is_null(), total == 0.0) << cell;
+    if (total > 0.0) {
+      EXPECT_NEAR(pooled.get<double>(), correct / total, 1e-12);
+    }
+  }
 }
 
 TEST_F(CliEvaluate, BadSplitFoldersAreOneLineAndLeaveTheProject) {

@@ -105,6 +105,18 @@ TEST(Protocol, SubsetsSelectSequencesAndTheFarSideOnlyForTesting) {
   EXPECT_FALSE(InTestSubset(Subset::kFar, unknown, 0.8));
   EXPECT_TRUE(InTestSubset(Subset::kSequences1To3, unknown, 0.8));
   EXPECT_EQ(SubsetFromKey("seq1-3"), Subset::kSequences1To3);
+  // Fig. 4's (1) and (1)-(3): the (1)-(4) model, tested on its frames of those sequences.
+  for (Subset s : {Subset::kFullSequence1, Subset::kFullSequences1To3}) {
+    EXPECT_EQ(TrainingSubset(s), Subset::kSequences1To4);
+    EXPECT_TRUE(ScoredOnTheFullTestSet(s));
+    EXPECT_TRUE(InTrainingSubset(s, near));
+    EXPECT_FALSE(InTestSubset(s, near, 0.8));
+    EXPECT_EQ(SubsetFromKey(SubsetKey(s)), s);
+  }
+  EXPECT_TRUE(InTestSubset(Subset::kFullSequences1To3, unknown, 0.8));
+  EXPECT_FALSE(InTestSubset(Subset::kFullSequence1, unknown, 0.8));
+  EXPECT_FALSE(ScoredOnTheFullTestSet(Subset::kSequence1));
+  EXPECT_EQ(SubsetFromKey("full-seq1"), Subset::kFullSequence1);
   EXPECT_THROW(SubsetFromKey("seq5"), std::invalid_argument);
 }
 
