@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "core/util/error.h"
+#include "core/util/stopwatch.h"
 #include "core/util/worker_pool.h"
 #include "io/dataset/dataset_file.h"
 #include "io/files/model_file.h"
@@ -151,7 +152,7 @@ ClassifyResult RunClassify(const ClassifyOptions& options, ProgressSink& progres
                 ClassifyRange(per_thread[t], clouds, clouds.size() * t / shares,
                               clouds.size() * (t + 1) / shares, options.repeat, share_stop);
               });
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.seconds = SecondsSince(start);
   progress.Report("classifying", static_cast<int64_t>(clouds.size()),
                   static_cast<int64_t>(clouds.size()));
   const auto passes = static_cast<int64_t>(clouds.size()) * options.repeat;

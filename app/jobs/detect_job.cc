@@ -12,6 +12,7 @@
 #include "core/geometry/backprojection.h"
 #include "core/geometry/floor_fit.h"
 #include "core/util/error.h"
+#include "core/util/stopwatch.h"
 #include "core/util/worker_pool.h"
 #include "io/db/project_database.h"
 #include "io/files/detector_model_file.h"
@@ -261,7 +262,7 @@ DetectResult RunDetect(const DetectOptions& options, ProgressSink& progress,
                          StoreRecording(db, recordings[r], frames, found, options, stop));
                      result.frames += result.recordings.back().frames;
                    });
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.seconds = SecondsSince(start);
   return result;
 }
 

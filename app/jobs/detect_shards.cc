@@ -8,6 +8,7 @@
 #include "app/jobs/detect_recordings.h"
 #include "app/jobs/detector_data.h"
 #include "core/util/error.h"
+#include "core/util/stopwatch.h"
 #include "io/features/feature_cache.h"
 #include "io/files/output_file.h"
 #include "io/files/shard_files.h"
@@ -102,10 +103,6 @@ bool IsShardRecording(size_t recording, Shard shard) {
   return recording % shard.count == shard.index;
 }
 
-double DetectSecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 }  // namespace
 
 DetectResult RunDetectShard(const DetectOptions& options, ProgressSink& progress,
@@ -161,7 +158,7 @@ DetectResult RunDetectShard(const DetectOptions& options, ProgressSink& progress
   result.shard_file = options.shard_dir / ShardFileName(kDetectPrefix, run, shard, kDetectSuffix);
   WriteAtomically(result.shard_file,
                   [&](const fs::path& temp) { WriteTextFile(temp, file.dump()); });
-  result.seconds = DetectSecondsSince(start);
+  result.seconds = SecondsSince(start);
   return result;
 }
 
@@ -224,7 +221,7 @@ DetectResult RunMergeDetect(const MergeDetectOptions& merge, ProgressSink& progr
     result.recordings.push_back(StoreRecording(db, recordings[r], frames[r], found, options, {}));
     result.frames += result.recordings.back().frames;
   }
-  result.seconds = DetectSecondsSince(start);
+  result.seconds = SecondsSince(start);
   return result;
 }
 

@@ -10,16 +10,13 @@
 #include "core/detection/detector_model.h"
 #include "core/evaluation/recording_split.h"
 #include "core/util/error.h"
+#include "core/util/stopwatch.h"
 #include "core/util/worker_pool.h"
 
 namespace tessera {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double Since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 struct Configuration {
   std::string name;
@@ -126,7 +123,7 @@ FrameOutcome TestFrame(const FrameSelection& f, const std::vector<Configuration>
   const auto start = Clock::now();
   const detection::FrameCandidates candidates = detection::ExtractCandidates(
       frame, configs.empty() ? detection::DetectorOptions{} : configs.front().model.options);
-  const double shared = Since(start);
+  const double shared = SecondsSince(start);
   for (const Configuration& c : configs) {
     const auto t = Clock::now();
     std::vector<evaluation::FoundPerson> found;
@@ -138,7 +135,7 @@ FrameOutcome TestFrame(const FrameSelection& f, const std::vector<Configuration>
       found.push_back(p);
     }
     out.found.push_back(std::move(found));
-    out.seconds.push_back(shared + Since(t));
+    out.seconds.push_back(shared + SecondsSince(t));
     std::vector<std::pair<Eigen::Vector3d, double>> scores;
     for (const detection::Candidate& k : candidates.candidates) {
       const std::vector<float> x = detection::FeatureVector(k.profiles, c.model.options.features);
@@ -149,7 +146,7 @@ FrameOutcome TestFrame(const FrameSelection& f, const std::vector<Configuration>
   if (pcl) {
     const auto t = Clock::now();
     out.pcl = ThreadPcl().Detect(frame.depth, frame.rgb, frame.intrinsics, frame.camera_to_world);
-    out.pcl_seconds = Since(t);
+    out.pcl_seconds = SecondsSince(t);
   }
   return out;
 }
@@ -260,7 +257,7 @@ EvaluateDetectorResult RunEvaluateDetector(const EvaluateDetectorOptions& option
   result.test_frames = static_cast<int64_t>(frames.size());
   for (EvaluatedDetector& d : result.detectors)
     d.seconds_per_frame /= static_cast<double>(std::max<int64_t>(1, result.test_frames));
-  result.seconds = Since(start);
+  result.seconds = SecondsSince(start);
   return result;
 }
 

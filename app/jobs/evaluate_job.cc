@@ -15,6 +15,7 @@
 #include "app/jobs/evaluate_shards.h"
 #include "app/jobs/evaluate_splits.h"
 #include "core/util/error.h"
+#include "core/util/stopwatch.h"
 #include "io/db/project_database.h"
 #include "io/files/shard_files.h"
 
@@ -319,7 +320,7 @@ EvaluateResult RunEvaluate(const EvaluateOptions& options, ProgressSink& progres
   evaluation.Run(plan.runs, plan.rounds, data->rows(), predictions);
   EvaluateResult result =
       StoreExperiment(options, name, plan, *data, evaluation.hog_available(), predictions);
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.seconds = SecondsSince(start);
   return result;
 }
 

@@ -7,6 +7,7 @@
 
 #include "app/jobs/evaluate_plan.h"
 #include "core/util/error.h"
+#include "core/util/stopwatch.h"
 #include "io/files/output_file.h"
 
 namespace tessera {
@@ -145,10 +146,6 @@ void FoldItem(const json& item, AttributeRun& run, std::vector<PredictionRow>& p
 // Items k, k + N, k + 2N, ... of the run's.
 size_t ItemsOfShard(size_t total, Shard shard) {
   return total > shard.index ? (total - shard.index + shard.count - 1) / shard.count : 0;
-}
-
-double SecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 // The shard files of one run, read and checked against each other.

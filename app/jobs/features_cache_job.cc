@@ -5,6 +5,7 @@
 #include "app/jobs/box_options.h"
 #include "core/features/feature_sets.h"
 #include "core/util/error.h"
+#include "core/util/stopwatch.h"
 
 namespace tessera {
 
@@ -53,7 +54,7 @@ FeaturesCacheJobResult RunFeaturesCache(const FeaturesCacheJobOptions& options,
     result.file = data.MatrixShard(scaled, ParseShard("--shard", options.shard), options.shard_dir,
                                    progress, stop);
   }
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.seconds = SecondsSince(start);
   return result;
 }
 

@@ -5,19 +5,13 @@
 
 #include "app/jobs/training.h"
 #include "core/util/error.h"
+#include "core/util/stopwatch.h"
 #include "io/files/detector_model_file.h"
 #include "io/files/output_file.h"
 #include "tessera/git_commit.h"
 #include "tessera/version.h"
 
 namespace tessera {
-namespace {
-
-double SecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-}  // namespace
 
 void TrainDetectorOptions::Check() const {
   if (frame_step < 1) throw std::invalid_argument("--frame-step must be at least 1");

@@ -10,6 +10,7 @@
 
 #include "app/jobs/box_options.h"
 #include "core/util/error.h"
+#include "core/util/stopwatch.h"
 #include "io/files/model_file.h"
 #include "io/files/output_file.h"
 #include "tessera/git_commit.h"
@@ -190,8 +191,7 @@ TrainJobResult RunTrain(const TrainJobOptions& options, ProgressSink& progress,
   const std::vector<uint32_t> rows = ChooseRows(options, data, labels, result);
   const auto start = std::chrono::steady_clock::now();
   const FeatureCache& matrix = data.Matrix(features.scaled, progress, stop);
-  result.feature_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.feature_seconds = SecondsSince(start);
   result.cache_built = matrix.was_built();
   result.cache_file = matrix.path();
   ThrowIfStopped(stop);

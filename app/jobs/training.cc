@@ -9,6 +9,7 @@
 
 #include "core/features/feature_matrix.h"
 #include "core/util/error.h"
+#include "core/util/stopwatch.h"
 
 namespace tessera {
 namespace {
@@ -178,7 +179,7 @@ TrainedBoost TrainOnRows(const FeatureRows& matrix, const TessellationSet& set,
   const auto start = std::chrono::steady_clock::now();
   out.model = options.backend == "opencv" ? TrainOpenCvBoost(data, options.boost)
                                           : TrainBoost(data, options.boost);
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.seconds = SecondsSince(start);
   return out;
 }
 
