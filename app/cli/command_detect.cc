@@ -140,11 +140,13 @@ void PrintDetect(const DetectResult& r, bool as_json) {
            {"inherited", inherited},
            {"dropped_persons", d.dropped_persons}});
     }
-    PrintJson(
-        {{"recordings", list},
-         {"frames", r.frames},
-         {"seconds", r.seconds},
-         {"frames_per_second", r.seconds > 0 ? static_cast<double>(r.frames) / r.seconds : 0.0}});
+    json out = {
+        {"recordings", list},
+        {"frames", r.frames},
+        {"seconds", r.seconds},
+        {"frames_per_second", r.seconds > 0 ? static_cast<double>(r.frames) / r.seconds : 0.0}};
+    if (!r.shard_file.empty()) out["shard_file"] = r.shard_file.string();
+    PrintJson(out);
     return;
   }
   for (const std::string& line : DetectSummary(r)) std::printf("%s\n", line.c_str());

@@ -45,6 +45,15 @@ for n in 1 2 3 7; do
   [ "$n" -eq 3 ] || rm -rf "shards$n" "merged$n.db"
 done
 
+# With --json a shard names the file it wrote.
+cp "$fixture/project.db" json.db
+"$tessera" detect --model "$model" --json --project json.db --shard 0/2 --shard-dir json-shards |
+  /usr/bin/python3 -c '
+import json, os, sys
+path = json.load(sys.stdin)["shard_file"]
+assert os.path.isfile(path) and "shard-0-of-2" in path, path' || fail "detect --json of a shard does not name its file"
+rm -rf json.db json-shards
+
 # A shard killed while it detects (its project open) writes nothing; the merge names it missing.
 cp "$fixture/project.db" killed.db
 mkdir killed
