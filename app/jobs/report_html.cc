@@ -90,8 +90,10 @@ std::vector<bool> BestInColumn(const json& rows, size_t row) {
   return best;
 }
 
-// Each cell with the paper's figure for it beneath, where the paper prints one.
-std::string CellsHtml(const json& row, const std::vector<bool>& best) {
+// Each cell with the paper's figure for it beneath, where the paper prints one; with `pooled`
+// also the accuracy of all rounds' test frames together, which is how Fig. 4's figures are
+// taken (docs/evaluation.md, Subsets).
+std::string CellsHtml(const json& row, const std::vector<bool>& best, bool pooled = false) {
   std::string html;
   for (size_t i = 0; i < row["cells"].size(); ++i) {
     const json& cell = row["cells"][i];
@@ -100,7 +102,11 @@ std::string CellsHtml(const json& row, const std::vector<bool>& best) {
                                                        Percent(paper.get<double>()) + "</span>"
                                                  : "";
     if (cell.is_object()) {
-      html += Td(MeanStdText(cell) + beside, best[i] ? "best" : "");
+      const std::string pooled_text = pooled && cell.value("pooled", json()).is_number()
+                                          ? "<br><span class=\"small\">pooled " +
+                                                Percent(cell["pooled"].get<double>()) + "</span>"
+                                          : "";
+      html += Td(MeanStdText(cell) + pooled_text + beside, best[i] ? "best" : "");
     } else {
       html += Td(Text(row["missing"][i]) + beside, "missing");
     }
@@ -154,18 +160,19 @@ std::string Fig3(const json& report) {
 std::string Fig4(const json& report) {
   const json& fig4 = report["fig4"];
   std::string html =
-      "<h2>Fig. 4: the full dataset</h2>\n<p class=\"small\">Trained and tested on sequences (1), "
-      "(1)-(3), (1)-(4); the last column tests the (1)-(4) model on frames farther than the far "
-      "distance only. [1]: the geometric features of Table I; Ours: extents, Y'CbCr, "
-      "scaling.</p>\n";
+      "<h2>Fig. 4: the full dataset</h2>\n<p class=\"small\">One model per round, trained on "
+      "sequences (1)-(4), scored on the frames of its balanced test set of sequence (1), of "
+      "(1)-(3), of all, and of those farther than the far distance. Pooled: all rounds' frames "
+      "together, as the paper's figures are taken. [1]: the geometric features of Table I; Ours: "
+      "extents, Y'CbCr, scaling.</p>\n";
   for (const json& table : fig4["tables"]) {
     html += "<table>\n<tr><th>" + Text(table["attribute"]) + "</th>";
     for (const json& s : fig4["subsets"]) html += "<th>" + Text(s["name"]) + "</th>";
     html += "</tr>\n";
     const json& rows = table["rows"];
     for (size_t r = 0; r < rows.size(); ++r) {
-      html += "<tr>" + Td(Text(rows[r]["method"])) + CellsHtml(rows[r], BestInColumn(rows, r)) +
-              "</tr>\n";
+      html += "<tr>" + Td(Text(rows[r]["method"])) +
+              CellsHtml(rows[r], BestInColumn(rows, r), true) + "</tr>\n";
     }
     html += "</table>\n";
   }

@@ -24,18 +24,22 @@ json SummaryOrNull(const json* cell, const char* what) {
 
 json Accuracy(const json* cell) { return SummaryOrNull(cell, "accuracy"); }
 
-// One table entry: {key, mean, std, n}, or null with the reason in `missing`; `paper` gets what
-// the paper prints for the cell (a share) or null.
+// One table entry: {key, mean, std, n, pooled}, or null with the reason in `missing`; `paper` gets
+// what the paper prints for the cell (a share) or null.
 void AddEntry(const Experiment& e, const std::string& attribute, const std::string& key,
               PaperFigure figure, json& row) {
   const std::optional<double> paper = PaperAccuracy(figure, attribute, key);
   row["paper"].push_back(paper ? json(*paper) : json(nullptr));
-  const json accuracy = Accuracy(e.Cell(attribute, key));
+  const json* cell = e.Cell(attribute, key);
+  const json accuracy = Accuracy(cell);
   if (accuracy.is_object()) {
+    // Experiments stored before the pooled accuracy was kept have none.
+    const json* pooled = Member(Member(cell, "summary"), "pooled_accuracy");
     row["cells"].push_back({{"key", key},
                             {"mean", accuracy["mean"]},
                             {"std", accuracy["std"]},
                             {"n", accuracy["n"]},
+                            {"pooled", pooled != nullptr ? *pooled : json(nullptr)},
                             {"text", MeanStdText(accuracy)}});
     row["missing"].push_back(nullptr);
     return;

@@ -104,6 +104,7 @@ json Cell(double accuracy, const std::vector<double>& per_round = {}) {
       {"rounds", rounds},
       {"summary",
        {{"accuracy", Summary(accuracy)},
+        {"pooled_accuracy", accuracy - 0.005},
         {"frame_ma", Summary(accuracy)},
         {"frame_f1", Summary(accuracy - 0.01)},
         {"person_accuracy", Summary(accuracy)},
@@ -274,6 +275,10 @@ TEST_F(ReportJob, WritesTablesChartsAndFailureSheets) {
   EXPECT_NEAR(doc["fig4"]["tables"][1]["rows"][0]["paper"][3].get<double>(), 0.607, 1e-12);
   EXPECT_NE(html.find("paper 91.3%"), std::string::npos);
   EXPECT_NE(html.find("paper 60.7%"), std::string::npos);
+  // Fig. 4's cells also give the rounds' frames pooled, as the paper's figures are taken.
+  EXPECT_NEAR(doc["fig4"]["tables"][0]["rows"][2]["cells"][2]["pooled"].get<double>(), 0.795,
+              1e-12);
+  EXPECT_NE(html.find("pooled 79.5%"), std::string::npos);
   const json& usage = doc["fig5"][0];
   EXPECT_EQ(usage["cell"], kMainCell);
   EXPECT_EQ(usage["features"][0]["name"], "density");  // ties sorted by name: density, points
