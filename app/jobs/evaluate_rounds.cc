@@ -180,11 +180,8 @@ std::vector<uint32_t> Evaluation::TrainRows(const EvalRound& round, const Traini
 std::vector<uint32_t> Evaluation::TestRows(const EvalRound& round, const EvalCell& cell) const {
   const std::vector<EvalSample>& samples = data_.eval_samples();
   const double far = options_.protocol.far_distance;
-  if (round.listed) {  // the listed samples; of them, a Fig. 4 cell takes its subset's frames
-    if (!ScoredOnTheFullTestSet(cell.subset)) return round.test;
-    return Labelled(round.test, *round.labels,
-                    [&](uint32_t row) { return InTestSubset(cell.subset, samples[row], far); });
-  }
+  // The listed samples as they are; of them, a Fig. 4 cell takes its subset's frames.
+  if (round.listed && !ScoredOnTheFullTestSet(cell.subset)) return round.test;
   return Labelled(round.test, *round.labels,
                   [&](uint32_t row) { return InTestSubset(cell.subset, samples[row], far); });
 }

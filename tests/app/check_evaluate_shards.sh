@@ -25,13 +25,12 @@ for n in 1 2 3 7; do
 done
 
 # A shard killed while it trains leaves no shard file; the merge names it, its rerun is taken.
+# It is killed as soon as it has kept the dataset's hash in the folder, before it trains: a fixed
+# delay let a fast machine finish the shard first.
 mkdir killed
 cp shards3/*shard-0-of-3* shards3/*shard-2-of-3* killed/
 "$tessera" evaluate "${options[@]}" --shard 1/3 --shard-dir killed --threads 1 -q >/dev/null &
-writer=$!
-sleep 1
-kill -9 "$writer" 2>/dev/null || true
-wait "$writer" 2>/dev/null || true
+kill_when "killed/hash-*.txt" $!
 refuses "shard 1 of 3 has not finished" merge --shard-dir killed --name after_kill
 shard --shard 1/3 --shard-dir killed
 merge --shard-dir killed --name after_kill
