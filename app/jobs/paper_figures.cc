@@ -3,6 +3,8 @@
 #include <array>
 #include <string_view>
 
+#include "core/evaluation/protocol.h"
+
 namespace tessera::report {
 namespace {
 
@@ -24,14 +26,13 @@ constexpr std::array<Row, 6> kFig3 = {{
     {"random_label", {50.7, 47.8, 50.5, 50.5, 51.6, 50.6, 49.7}},
 }};
 
-// Fig. 4: HOG, [1] and Ours (extents, Y'CbCr, scaling) on (1), (1)-(3), (1)-(4) and d > 0.8 m.
+// Fig. 4: HOG, [1] and Ours (extents, Y'CbCr, scaling) on (1), (1)-(3), (1)-(4) and d > 0.8 m,
+// in the order of kFig4Subsets.
 struct Table {
   std::string_view attribute;
   std::array<std::array<double, 4>, 3> methods;  // in %, HOG, [1], Ours
 };
 constexpr std::array<std::string_view, 3> kFig4Methods = {"hog/", "ours/baseline/", "ours/ycbcr/"};
-constexpr std::array<std::string_view, 4> kFig4SubsetKeys = {"full-seq1", "full-seq1-3", "seq1-4",
-                                                             "far"};
 constexpr std::array<Table, 5> kFig4 = {{
     {"gender", {{{78.0, 76.9, 77.0, 77.4}, {89.8, 83.7, 82.6, 85.1}, {90.4, 87.0, 86.3, 87.7}}}},
     {"long_trousers",
@@ -56,8 +57,8 @@ std::optional<double> Fig4Value(const std::string& attribute, const std::string&
   for (const Table& table : kFig4) {
     if (table.attribute != attribute) continue;
     for (size_t m = 0; m < kFig4Methods.size(); ++m) {
-      for (size_t s = 0; s < kFig4SubsetKeys.size(); ++s) {
-        if (key == std::string(kFig4Methods[m]) + std::string(kFig4SubsetKeys[s])) {
+      for (size_t s = 0; s < kFig4Subsets.size(); ++s) {
+        if (key == std::string(kFig4Methods[m]) + SubsetKey(kFig4Subsets[s])) {
           return table.methods[m][s] / 100.0;
         }
       }
