@@ -2,7 +2,7 @@
 target_sources(tessera_io PRIVATE
   dataset_writer.cc
   dataset_reader.cc
-  hdf5_layout_check.cc
+  hdf5_header_check.cc
   hdf5_util.cc
 )
 # SYSTEM: the HDF5 macros (H5S_ALL, H5P_DEFAULT) are C casts that -Wold-style-cast would flag.

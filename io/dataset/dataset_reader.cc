@@ -91,7 +91,7 @@ std::vector<std::string> DatasetReader::Impl::ReadStrings1D(hid_t group, const s
 
 void DatasetReader::Impl::Load() {
   const hid_t root = file.get();
-  if (!hdf5::HasAttribute(root, "schema_version")) {
+  if (!hdf5::HasAttribute(root, "schema_version", path)) {
     throw InputError(path, "not a Tessera dataset file");
   }
   const int64_t version = hdf5::ReadInt64Attribute(root, "schema_version", path);

@@ -9,7 +9,7 @@
 #include <cstring>
 
 #include "core/util/error.h"
-#include "io/dataset/hdf5_layout_check.h"
+#include "io/dataset/hdf5_header_check.h"
 
 namespace tessera::hdf5 {
 namespace {
@@ -207,7 +207,7 @@ void WriteScalarAttribute(hid_t object, const std::string& name, hid_t file_type
 }
 
 Attribute OpenAttribute(hid_t object, const std::string& name, const std::filesystem::path& path) {
-  if (!HasAttribute(object, name)) {
+  if (!HasAttribute(object, name, path)) {
     throw InputError(path, "malformed dataset file: no attribute " + name);
   }
   return Attribute(
@@ -287,7 +287,8 @@ void WriteAttribute(hid_t object, const std::string& name, const std::vector<std
   }
 }
 
-bool HasAttribute(hid_t object, const std::string& name) {
+bool HasAttribute(hid_t object, const std::string& name, const std::filesystem::path& path) {
+  CheckAttributeMessages(object, path);
   const htri_t exists = H5Aexists(object, name.c_str());
   if (exists < 0) H5Eclear2(H5E_DEFAULT);
   return exists > 0;

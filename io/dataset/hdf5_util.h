@@ -104,7 +104,9 @@ void WriteAttribute(hid_t object, const std::string& name, const std::string& va
                     const std::filesystem::path& path);
 void WriteAttribute(hid_t object, const std::string& name, const std::vector<std::string>& values,
                     const std::filesystem::path& path);
-bool HasAttribute(hid_t object, const std::string& name);
+// Refuses a file whose attribute messages of `object` libhdf5 could not decode safely
+// (CheckAttributeMessages) before it looks up `name`.
+bool HasAttribute(hid_t object, const std::string& name, const std::filesystem::path& path);
 int64_t ReadInt64Attribute(hid_t object, const std::string& name,
                            const std::filesystem::path& path);
 double ReadDoubleAttribute(hid_t object, const std::string& name,

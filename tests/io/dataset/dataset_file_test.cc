@@ -10,6 +10,8 @@
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
+#include <iterator>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -557,6 +559,90 @@ TEST(DatasetFileTest, ANumberOfAnotherSizeThanTesserasIsOneLine) {
   EXPECT_NE(error.find("bearing_deg has elements of 8200 bytes, expected 8"), std::string::npos)
       << error;
   EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0);
+}
+
+// Where the version 1 attribute message named `name` begins in a file's bytes (HDF5 File Format
+// Specification IV.A.2.m: version, a reserved byte, then the name's length with its end, 8 bytes
+// before the name), or npos. The name alone may occur elsewhere too (in the export options).
+size_t AttributeMessageAt(const std::string& bytes, const std::string& name) {
+  const std::string key = name + '\0';
+  for (size_t at = bytes.find(key); at != std::string::npos; at = bytes.find(key, at + 1)) {
+    if (at >= 8 && bytes[at - 8] == 1 && static_cast<size_t>(bytes[at - 6]) == key.size() &&
+        bytes[at - 5] == 0) {
+      return at - 8;
+    }
+  }
+  return std::string::npos;
+}
+
+size_t Padded8(size_t n) { return (n + 7) / 8 * 8; }
+
+// Found by the dataset fuzz target: libhdf5 1.10 decodes every attribute message of an object
+// on an attribute lookup (H5Aexists) and copies each part by the length the message claims (a
+// heap over-read, and a use after free on the failed decode, under AddressSanitizer). Each kind
+// of damage below is refused from the file's bytes first, with one line naming the object.
+TEST(DatasetFileTest, AttributeMessagesLibhdf5CannotDecodeAreOneLine) {
+  struct Damage {
+    std::string attribute;
+    std::function<void(std::string& bytes, size_t message)> patch;
+    std::string expected;
+  };
+  const auto type_at = [](const std::string& bytes, size_t message) {
+    return message + 8 + Padded8(static_cast<uint8_t>(bytes[message + 2]));
+  };
+  const std::vector<Damage> damages = {
+      {"attributes",  // the list's one dimension claims a million names
+       [&](std::string& bytes, size_t m) {
+         const size_t space_at = type_at(bytes, m) + Padded8(static_cast<uint8_t>(bytes[m + 4]));
+         bytes[space_at + 8 + 2] = 0x10;
+       },
+       "object / has an attribute value longer than its message"},
+      {"tool_version",  // the name's end is overwritten
+       [](std::string& bytes, size_t m) { bytes[m + 8 + 12] = 'X'; },
+       "object / has an attribute name without its end"},
+      {"schema_version",  // fixed-point becomes variable-length
+       [&](std::string& bytes, size_t m) { bytes[type_at(bytes, m)] = 0x19; },
+       "object / has an attribute of a type Tessera does not write"},
+      {"fleiss_kappa",  // an IEEE double's exponent bias, in whichever group the file holds first
+       [&](std::string& bytes, size_t m) { bytes[type_at(bytes, m) + 16] = 0x7F; },
+       "has an attribute of a floating-point type Tessera does not write"},
+  };
+  testing::TempDir dir;
+  const fs::path path = dir / "damaged.h5";
+  for (const Damage& damage : damages) {
+    SCOPED_TRACE(damage.attribute);
+    WriteFile(path, 3, SmallChunks(1));
+    ASSERT_NO_THROW(DatasetReader::Open(path));
+    std::string bytes;
+    {
+      std::ifstream in(path, std::ios::binary);
+      bytes.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    const size_t message = AttributeMessageAt(bytes, damage.attribute);
+    ASSERT_NE(message, std::string::npos);
+    damage.patch(bytes, message);
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    const std::string error = ErrorOf([&] { DatasetReader::Open(path); }, path);
+    EXPECT_NE(error.find(damage.expected), std::string::npos) << error;
+    EXPECT_NE(error.find("malformed dataset file: object /"), std::string::npos) << error;
+    EXPECT_EQ(OpenHdf5Objects(), 0);
+    fs::remove(path);
+  }
+}
+
+// The two inputs of the dataset fuzz target that showed it: a root attribute message whose parts
+// claim more bytes than it has; libhdf5 copied them from its header buffer after freeing that
+// buffer, or past its end.
+TEST(DatasetFileTest, TheFuzzersAttributeMessagesAreOneLine) {
+  for (const std::string name : {"attribute_parts_past_their_message_read_after_free.h5",
+                                 "attribute_parts_past_their_message_read_past_the_header.h5"}) {
+    const fs::path path = testing::SourcePath("tests/fuzz/regressions/dataset/" + name);
+    const std::string error = ErrorOf([&] { DatasetReader::Open(path); }, path);
+    EXPECT_NE(error.find("object / has an attribute message shorter than its parts"),
+              std::string::npos)
+        << error;
+    EXPECT_EQ(OpenHdf5Objects(), 0);
+  }
 }
 
 // A full disk, simulated with the file size limit: writes past it fail with EFBIG. (The limit
