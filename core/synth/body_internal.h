@@ -109,7 +109,6 @@ class FloorView {
   FloorView(const View& view, const Room& room);
   double LeftBearing() const { return left_; }
   double RightBearing() const { return right_; }
-  double FeetVisibleFrom() const { return feet_visible_; }
   // Bearing inside the limits with `lateral_margin` metres to spare on both sides.
   bool InView(const Eigen::Vector2d& p, double lateral_margin) const;
   bool Free(const Eigen::Vector2d& p, double clearance) const;
@@ -123,7 +122,6 @@ class FloorView {
  private:
   const Room& room_;
   double left_ = 0.6, right_ = -0.6;
-  double feet_visible_ = 2.0;
 };
 
 }  // namespace tessera::synth::internal

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "core/synth/body_internal.h"
 
@@ -76,16 +78,51 @@ std::vector<BodyPose> Sequence1(const SequenceTiming& t, const FloorView& fv, Rn
   return poses;
 }
 
+// The distance from the sensor of the SRL authors' per-frame positions of sequence 2, as
+// (share, distance) quantiles: 5th, 10th, 25th, 50th, 75th, 90th and 95th percentiles
+// (docs/accuracy.md, Walking distances), closed by the plan's 0.6 and 4.0 m.
+constexpr std::pair<double, double> kSequence2Distances[] = {
+    {0.0, 0.6},   {0.05, 0.67}, {0.10, 0.86}, {0.25, 1.45}, {0.50, 2.28},
+    {0.75, 3.44}, {0.90, 3.73}, {0.95, 3.85}, {1.0, 4.0}};
+
+double DrawSequence2Distance(Rng& rng) {
+  const double u = rng.Uniform(0.0, 1.0);
+  for (size_t i = 1; i < std::size(kSequence2Distances); ++i) {
+    const auto [p0, d0] = kSequence2Distances[i - 1];
+    const auto [p1, d1] = kSequence2Distances[i];
+    if (u <= p1) return d0 + (d1 - d0) * (u - p0) / (p1 - p0);
+  }
+  return kSequence2Distances[std::size(kSequence2Distances) - 1].second;
+}
+
+// A waypoint at a distance drawn from the real walks' distances, on the usable floor.
+V2 DrawSequence2Waypoint(const FloorView& fv, Rng& rng, double dmin, double dmax, double margin,
+                         const V2& fallback) {
+  for (int i = 0; i < 200; ++i) {
+    // The bearing among those in view at that distance, so that near waypoints are not refused
+    // more often than far ones.
+    const double d = DrawSequence2Distance(rng), inside = std::atan2(margin, d);
+    const double b = rng.Uniform(fv.RightBearing() + inside, fv.LeftBearing() - inside);
+    const V2 p = d * Dir(b);
+    if (fv.Usable(p, dmin, dmax, margin)) return p;
+  }
+  return fallback;
+}
+
 // Complex walking: straight stretches between random waypoints, turns on the spot, stops and
-// reversals, all on the visible floor.
+// reversals, all on the visible floor. The SRL authors' per-frame positions of this sequence
+// (docs/accuracy.md, Walking distances) take each person from a median nearest 0.55 m to a
+// median farthest 3.87 m, to the edges of the view: waypoints lie from 0.6 m (the sensor's
+// 0.5 m range plus the body's half depth, head and feet cut off there) to 4.0 m, at the real
+// frames' distances, their centre 0.2 m inside the view.
 std::vector<BodyPose> Sequence2(const SequenceTiming& t, const FloorView& fv, Rng& rng) {
-  const double dmin = std::clamp(fv.FeetVisibleFrom(), 1.0, 1.8);
-  const double dmax = 4.5;
-  const double margin = 0.35;
+  const double dmin = 0.6;
+  const double dmax = 4.0;
+  const double margin = 0.2;
   Walker w;
   w.speed = rng.Uniform(1.0, 1.4);
   w.phase_per_metre = PhasePerMetre(t);
-  w.pose.position = fv.Draw(rng, dmin, dmax, margin, V2(2.5, 0.0));
+  w.pose.position = DrawSequence2Waypoint(fv, rng, dmin, dmax, margin, V2(2.5, 0.0));
   w.pose.heading_rad = rng.Uniform(-kPi, kPi);
   w.pose.gait_phase = rng.Uniform(0.0, 2.0 * kPi);
   V2 target = w.pose.position;
@@ -106,7 +143,7 @@ std::vector<BodyPose> Sequence2(const SequenceTiming& t, const FloorView& fv, Rn
     if (w.StepTowards(target, kDt)) {
       if (time > 0.0 && rng.Bernoulli(0.3)) pause = rng.Uniform(0.4, 1.5);
       for (int i = 0; i < 60; ++i) {
-        const V2 c = fv.Draw(rng, dmin, dmax, margin, w.pose.position);
+        const V2 c = DrawSequence2Waypoint(fv, rng, dmin, dmax, margin, w.pose.position);
         if ((c - w.pose.position).norm() > 1.0 &&
             fv.SegmentUsable(w.pose.position, c, dmin, dmax, 0.2)) {
           target = c;
@@ -119,35 +156,50 @@ std::vector<BodyPose> Sequence2(const SequenceTiming& t, const FloorView& fv, Rn
   return poses;
 }
 
+// A loop that "covers almost the entire view frustum" (the first seed paper, Sec. IV). The SRL
+// authors' per-frame positions of this sequence (docs/accuracy.md, Walking distances) take each
+// person from 0.53-0.84 m to 3.49-3.98 m from the sensor (5th-95th percentiles over persons),
+// while the loop's sides stay near the edges of the view: a circle through both ends would leave
+// the view by 10 degrees on each side, so the loop is an ellipse along the line of sight whose
+// sides touch the view's edges, a person's centre 0.1 m inside them.
 std::vector<BodyPose> Sequence3(const SequenceTiming& t, const FloorView& fv, Rng& rng) {
   const double half_fov = std::min(fv.LeftBearing(), -fv.RightBearing());
-  V2 centre(2.75, 0.0);
-  double radius = 1.0;
+  double centre = 2.2, along = 1.5, across = 1.0;
+  const auto at = [&](double a) { return V2(centre + along * std::cos(a), across * std::sin(a)); };
   for (int attempt = 0; attempt < 100; ++attempt) {
-    centre = V2(rng.Uniform(2.5, 3.0), rng.Uniform(-0.1, 0.1));
-    const double r_max = std::min(1.6, centre.norm() * std::sin(half_fov) - 0.3);
-    radius = r_max < 1.0 ? std::max(0.5, r_max) : rng.Uniform(1.0, r_max);
+    const double near = rng.Uniform(0.53, 0.84), far = rng.Uniform(3.49, 3.98);
+    centre = 0.5 * (near + far);
+    along = 0.5 * (far - near);
+    // The tangents from the sensor touch the ellipse sqrt(centre^2 - along^2) away.
+    const double touch = std::sqrt(centre * centre - along * along);
+    across = std::tan(half_fov - std::atan2(0.1, touch)) * touch;
     bool ok = true;
-    for (int i = 0; i < 36 && ok; ++i) {
-      const V2 p = centre + radius * Dir(i * kPi / 18.0);
-      ok = fv.Free(p, 0.35) && fv.InView(p, 0.25);
+    for (int i = 0; i < 72 && ok; ++i) {
+      ok = fv.Free(at(i * kPi / 36.0), 0.35) && fv.InView(at(i * kPi / 36.0), 0.05);
     }
     if (ok) break;
   }
   const double speed = rng.Uniform(0.9, 1.2);
   const double direction = rng.Bernoulli(0.5) ? 1.0 : -1.0;
-  const double start = rng.Uniform(0.0, 2.0 * kPi);
-  const double phase0 = rng.Uniform(0.0, 2.0 * kPi);
+  double angle = rng.Uniform(0.0, 2.0 * kPi);
+  double phase = rng.Uniform(0.0, 2.0 * kPi);
   std::vector<BodyPose> poses;
   for (int k = 0; k < t.frames; ++k) {
-    const double s = speed * k * t.interval_s;
-    const double a = start + direction * s / radius;
+    const V2 tangent = direction * V2(-along * std::sin(angle), across * std::cos(angle));
     BodyPose pose;
-    pose.position = centre + radius * Dir(a);
-    pose.heading_rad = WrapAngle(a + direction * 0.5 * kPi);
+    pose.position = at(angle);
+    pose.heading_rad = std::atan2(tangent.y(), tangent.x());
     pose.stride = 1.0;
-    pose.gait_phase = std::fmod(phase0 + s * PhasePerMetre(t), 2.0 * kPi);
+    pose.gait_phase = phase;
     poses.push_back(pose);
+    // Constant walking speed along the ellipse: small steps of the angle by the local arc length.
+    for (double walked = 0.0; walked < speed * t.interval_s - 1e-12;) {
+      const double step = std::min(kDt * speed, speed * t.interval_s - walked);
+      const double rate = std::hypot(along * std::sin(angle), across * std::cos(angle));
+      angle += direction * step / std::max(rate, 1e-6);
+      walked += step;
+    }
+    phase = std::fmod(phase + speed * t.interval_s * PhasePerMetre(t), 2.0 * kPi);
   }
   return poses;
 }

@@ -27,7 +27,7 @@ struct View {
 // One person's poses in the SRL sequences (the first seed paper, Sec. IV):
 //   1: standing about 2.5 m away, turning clockwise in 45 degree steps (one frame per step);
 //   2: a complex walking pattern (straight stretches, turns, stops) across the view;
-//   3: walking a circle that covers most of the view frustum;
+//   3: walking a loop that covers most of the view frustum, from near the sensor to far;
 //   4: close-up interaction at 0.5-1.5 m, stepping back, forth and sideways, reaching towards the
 //      sensor, body cut off at the image border.
 // Walking poses carry a gait phase advancing with the distance walked and arm swing.

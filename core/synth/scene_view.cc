@@ -27,11 +27,6 @@ FloorView::FloorView(const View& view, const Room& room) : room_(room) {
       }
     }
   }
-  // Nearest distance at which the floor under a person is in the image (feet visible), along
-  // the optical axis's bearing.
-  const Eigen::Vector3d bottom = r * Eigen::Vector3d(0.0, (k.height - 1.0 - k.cy) / k.fy, 1.0);
-  const double h = view.camera_to_world(2, 3);
-  feet_visible_ = bottom.z() < -1e-6 ? h * bottom.head<2>().norm() / -bottom.z() : 10.0;
 }
 
 bool FloorView::InView(const Eigen::Vector2d& p, double lateral_margin) const {

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 namespace tessera::synth {
 namespace {
@@ -63,32 +65,37 @@ TEST(Motion, Sequence1TurnsClockwiseIn45DegreeStepsAt2_5m) {
   }
 }
 
-TEST(Motion, Sequence3WalksACircleTangentially) {
-  Rng rng(3);
-  SequenceTiming t{90, 1.0 / 15.0};
-  const auto poses = PlanSrlSequence(3, t, LevelView(1.2), TestRoom(3), rng);
-  ASSERT_EQ(poses.size(), 90u);
-  // Circumcentre of three frames; all others on the same circle.
-  const Eigen::Vector2d a = poses[0].position, b = poses[30].position, c = poses[60].position;
-  const double d =
-      2.0 * (a.x() * (b.y() - c.y()) + b.x() * (c.y() - a.y()) + c.x() * (a.y() - b.y()));
-  const Eigen::Vector2d centre(
-      (a.squaredNorm() * (b.y() - c.y()) + b.squaredNorm() * (c.y() - a.y()) +
-       c.squaredNorm() * (a.y() - b.y())) /
-          d,
-      (a.squaredNorm() * (c.x() - b.x()) + b.squaredNorm() * (a.x() - c.x()) +
-       c.squaredNorm() * (b.x() - a.x())) /
-          d);
-  const double r = (a - centre).norm();
-  EXPECT_GT(r, 0.9);
-  EXPECT_LT(r, 1.65);
-  EXPECT_GT(centre.x(), 2.4);
-  EXPECT_LT(centre.x(), 3.1);
-  for (const BodyPose& p : poses) {
-    EXPECT_NEAR((p.position - centre).norm(), r, 0.01);
-    const Eigen::Vector2d heading(std::cos(p.heading_rad), std::sin(p.heading_rad));
-    EXPECT_NEAR(heading.dot((p.position - centre) / r), 0.0, 0.01);
-    EXPECT_EQ(p.stride, 1.0);
+// From 0.53-0.84 m to 3.49-3.98 m, as the SRL authors' positions of sequence 3 (docs/accuracy.md,
+// Walking distances), at a constant speed, heading along the path, the sides at the view's edges.
+TEST(Motion, Sequence3WalksALoopFromNearToFar) {
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    Rng rng(seed);
+    SequenceTiming t{300, 1.0 / 15.0};
+    const auto poses = PlanSrlSequence(3, t, LevelView(1.2), TestRoom(seed), rng);
+    ASSERT_EQ(poses.size(), 300u);
+    double nearest = 10.0, farthest = 0.0, widest = 0.0;
+    std::vector<double> speeds;
+    for (size_t k = 0; k < poses.size(); ++k) {
+      const double d = poses[k].position.norm();
+      nearest = std::min(nearest, d);
+      farthest = std::max(farthest, d);
+      widest = std::max(widest, std::abs(Bearing(poses[k].position)));
+      EXPECT_EQ(poses[k].stride, 1.0);
+      if (k == 0) continue;
+      const Eigen::Vector2d step = poses[k].position - poses[k - 1].position;
+      speeds.push_back(step.norm() / t.interval_s);
+      const Eigen::Vector2d heading(std::cos(poses[k].heading_rad), std::sin(poses[k].heading_rad));
+      EXPECT_GT(heading.dot(step.normalized()), 0.99) << seed << " frame " << k;
+    }
+    SCOPED_TRACE(testing::Message() << "seed " << seed);
+    EXPECT_GE(nearest, 0.52);
+    EXPECT_LE(nearest, 0.86);
+    EXPECT_GE(farthest, 3.45);
+    EXPECT_LE(farthest, 4.0);
+    EXPECT_GT(widest, HalfFov() - 0.12);
+    const auto [slowest, fastest] = std::minmax_element(speeds.begin(), speeds.end());
+    EXPECT_GT(*slowest, 0.85);
+    EXPECT_LT(*fastest, 1.21);
   }
 }
 
@@ -136,8 +143,8 @@ TEST(Motion, Sequence2WalksAtWalkingSpeedWithGaitFollowingDistance) {
     const double dphase =
         std::remainder(poses[k].gait_phase - poses[k - 1].gait_phase, 2.0 * std::numbers::pi);
     EXPECT_NEAR(dphase, step * std::numbers::pi / 0.7, 1e-6);
-    EXPECT_GE(poses[k].position.norm(), 0.95);
-    EXPECT_LE(poses[k].position.norm(), 4.55);
+    EXPECT_GE(poses[k].position.norm(), 0.58);
+    EXPECT_LE(poses[k].position.norm(), 4.02);
   }
   EXPECT_LT(max_speed, 1.45);
   EXPECT_GT(path / (t.frames * t.interval_s), 0.5);

@@ -106,7 +106,9 @@ TEST(RecordingSceneTest, GroundTruthAgreesWithTheMaskAndTheBody) {
       }
     }
   }
-  EXPECT_GT(checked, 20);
+  // Sequences 2 and 3 come near enough to be cut off, as the real walks do (docs/accuracy.md,
+  // Walking distances), so not every frame is fully visible.
+  EXPECT_GT(checked, 12);
 }
 
 TEST(RecordingSceneTest, SequenceOneTurnsClockwiseAtAboutTwoAndAHalfMetres) {
