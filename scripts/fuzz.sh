@@ -5,8 +5,8 @@
 # stops the run with the target's name and the input saved as
 # build/sanitize/fuzz/findings/<target>/crash-*; keep it under
 # tests/fuzz/regressions/<target>/ once fixed, and every later run replays it first.
-# FUZZ_SEED=N fixes libFuzzer's seed, so that a short run (the test command's 5 s per target)
-# explores the same inputs every time; unset, every run explores new ones.
+# FUZZ_SEED=N fixes libFuzzer's seed for a short run (the test command's 5 s per target); the
+# inputs it reaches still follow the build and the machine's speed. Unset, every run explores anew.
 # Usage: scripts/fuzz.sh [SECONDS] [TARGET...]
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -21,8 +21,8 @@ if [ "$stage" != release ]; then
   scripts/build.sh sanitize
   ctest --preset sanitize
   echo "test.sh: sanitize build and core and io tests done at ${SECONDS}s"
-  # A fixed seed: the same short exploration every run, so the suite's result does not depend on
-  # chance (docs/RELIABILITY.md, Fuzzing); longer runs of scripts/fuzz.sh explore anew.
+  # A fixed seed keeps the short exploration close from run to run, though not repeatable across
+  # builds and machines (docs/RELIABILITY.md, Fuzzing); longer scripts/fuzz.sh runs explore anew.
   FUZZ_SEED=${FUZZ_SEED:-1} scripts/fuzz.sh "${FUZZ_SECONDS:-5}"
   echo "test.sh: every fuzz target done at ${SECONDS}s"
 fi
