@@ -42,14 +42,26 @@ double NearSensorSpeedShare(double distance) {
   return 1.0;
 }
 
-// A walker heading for a target: turns on the spot when the target is far off its heading,
-// otherwise walks, slowing in curves; gait phase follows the distance walked.
+// The SRL authors' walkers of sequence 2 also slow down at its far end, where they turn and walk
+// along the back: median 0.90 m/s at 3.25-3.5 m, 0.71 m/s at 3.5-3.75 m and 0.64 m/s beyond,
+// against 1.0-1.1 m/s from 1.5 to 3.0 m (docs/accuracy.md, The walking pattern of sequence 2);
+// sequence 3's do not. As a share of the walker's speed: all of it to 3.0 m, 0.68 from 3.6 m on,
+// linear between.
+double FarEndSpeedShare(double distance) {
+  return 1.0 - 0.32 * std::clamp((distance - 3.0) / 0.6, 0.0, 1.0);
+}
+
+// A walker heading for a target: turns on the spot (or, turn_walking, slows down) when the target
+// is far off its heading, otherwise walks, slowing in curves; gait phase follows the distance
+// walked.
 struct Walker {
   BodyPose pose;
   double speed = 1.2;
   double phase_per_metre = kPi / 0.7;
   bool face_sensor = false;       // close-up stepping: the body keeps facing the sensor
   bool slow_near_sensor = false;  // NearSensorSpeedShare
+  bool slow_at_far_end = false;   // FarEndSpeedShare
+  bool turn_walking = false;      // sharp turns slow the walk to 0.3 of its speed, not to a stop
 
   // Returns true once at the target.
   bool StepTowards(const V2& target, double dt) {
@@ -61,9 +73,13 @@ struct Walker {
       const double err = WrapAngle(want - pose.heading_rad);
       pose.heading_rad += std::clamp(err, -2.5 * dt, 2.5 * dt);
       const double align = face_sensor ? 1.0 : std::cos(std::min(std::abs(err), Deg(89.0)));
-      const double near = slow_near_sensor ? NearSensorSpeedShare(pose.position.norm()) : 1.0;
-      const double v =
-          std::abs(err) > Deg(60.0) && !face_sensor ? 0.0 : near * speed * align * align;
+      const double d = pose.position.norm();
+      const double near = (slow_near_sensor ? NearSensorSpeedShare(d) : 1.0) *
+                          (slow_at_far_end ? FarEndSpeedShare(d) : 1.0);
+      const double curve = turn_walking ? std::max(align * align, 0.3)
+                           : std::abs(err) > Deg(60.0) && !face_sensor ? 0.0
+                                                                       : align * align;
+      const double v = near * speed * curve;
       moved = std::min(dist, v * dt);
       pose.position += moved * to / dist;
     }
@@ -96,58 +112,77 @@ std::vector<BodyPose> Sequence1(const SequenceTiming& t, const FloorView& fv, Rn
   return poses;
 }
 
-// The distance from the sensor of the SRL authors' per-frame positions of sequence 2, as
-// (share, distance) quantiles: 5th, 10th, 25th, 50th, 75th, 90th and 95th percentiles
-// (docs/accuracy.md, Walking distances), closed by the plan's 0.6 and 4.0 m.
-constexpr std::pair<double, double> kSequence2Distances[] = {
-    {0.0, 0.6},   {0.05, 0.67}, {0.10, 0.86}, {0.25, 1.45}, {0.50, 2.28},
-    {0.75, 3.44}, {0.90, 3.73}, {0.95, 3.85}, {1.0, 4.0}};
+// The path every SRL subject walked in sequence 2, recovered from the SRL authors' per-frame
+// positions (docs/accuracy.md, The walking pattern of sequence 2): the median position at each
+// turn over the 137 persons, x along the sensor's axis and y to its left, with the spread over
+// persons (standard deviations from the interquartile ranges).
+struct PathTurn {
+  double x, y, sd_x, sd_y;
+};
+constexpr PathTurn kSequence2Path[] = {
+    {0.53, -0.02, 0.05, 0.07},  // start, in front of the sensor (not the spread below 0.5 m)
+    {3.76, 0.05, 0.21, 0.15},   // straight away from it
+    {1.24, 0.64, 0.51, 0.27},   // back, on its left
+    {0.60, -0.01, 0.10, 0.19},  // nearest, in front
+    {0.77, -0.44, 0.22, 0.27},  // near right
+    {3.07, 1.82, 0.24, 0.14},   // far left
+    {3.47, 0.03, 0.25, 0.19},   // along the back
+    {3.30, -1.67, 0.17, 0.15},  // far right
+    {1.65, 1.13, 0.31, 0.26},   // middle left
+    {1.42, 0.03, 0.39, 0.27},   // across the middle
+    {1.54, -1.16, 0.35, 0.43},  // middle right, where the real recordings end
+};
 
-double DrawSequence2Distance(Rng& rng) {
-  const double u = rng.Uniform(0.0, 1.0);
-  for (size_t i = 1; i < std::size(kSequence2Distances); ++i) {
-    const auto [p0, d0] = kSequence2Distances[i - 1];
-    const auto [p1, d1] = kSequence2Distances[i];
-    if (u <= p1) return d0 + (d1 - d0) * (u - p0) / (p1 - p0);
-  }
-  return kSequence2Distances[std::size(kSequence2Distances) - 1].second;
-}
-
-// A waypoint at a distance drawn from the real walks' distances, on the usable floor.
-V2 DrawSequence2Waypoint(const FloorView& fv, Rng& rng, double dmin, double dmax, double margin,
-                         const V2& fallback) {
-  for (int i = 0; i < 200; ++i) {
-    // The bearing among those in view at that distance, so that near waypoints are not refused
-    // more often than far ones.
-    const double d = DrawSequence2Distance(rng), inside = std::atan2(margin, d);
-    const double b = rng.Uniform(fv.RightBearing() + inside, fv.LeftBearing() - inside);
-    const V2 p = d * Dir(b);
+// A person's own turn of the path, drawn around the real one; pulled towards the sensor's axis
+// until it lies on the usable floor, as the real walkers go to the view's edge (or a prop).
+V2 PlaceTurn(const PathTurn& turn, const FloorView& fv, Rng& rng, double dmin, double dmax,
+             double margin) {
+  const V2 drawn(rng.Normal(turn.x, turn.sd_x), rng.Normal(turn.y, turn.sd_y));
+  const double d = std::clamp(drawn.norm(), dmin, dmax), b = std::atan2(drawn.y(), drawn.x());
+  for (double share = 1.0; share > 0.0; share -= 0.05) {
+    const V2 p = d * Dir(b * share);
     if (fv.Usable(p, dmin, dmax, margin)) return p;
   }
-  return fallback;
+  return d * Dir(0.0);
 }
 
-// Complex walking: straight stretches between random waypoints, turns on the spot, stops and
-// reversals, all on the visible floor. The SRL authors' per-frame positions of this sequence
-// (docs/accuracy.md, Walking distances) take each person from a median nearest 0.55 m to a
-// median farthest 3.87 m, to the edges of the view: waypoints lie from 0.6 m (the sensor's
-// 0.5 m range plus the body's half depth, head and feet cut off there) to 4.0 m, at the real
-// frames' distances, their centre 0.2 m inside the view.
+// Complex walking (the first seed paper, Sec. IV): the path all the real subjects walked, out
+// and back along the line of sight, across in front of the sensor, diagonally to the far left,
+// across the back, diagonally to the middle left and across to the right, each turn placed per
+// person as the real ones spread; the real recordings take about 25 s for it. Waypoints lie
+// from 0.6 m (the sensor's 0.5 m range plus the body's half depth, head and feet cut off there)
+// to 4.0 m, their centre 0.2 m inside the view.
 std::vector<BodyPose> Sequence2(const SequenceTiming& t, const FloorView& fv, Rng& rng) {
   const double dmin = 0.6;
   const double dmax = 4.0;
   const double margin = 0.2;
+  std::vector<V2> path;
+  for (const PathTurn& turn : kSequence2Path) {
+    const V2 p = PlaceTurn(turn, fv, rng, dmin, dmax, margin);
+    // A turn the straight walk cannot reach past a prop is left out.
+    if (path.empty() || fv.SegmentUsable(path.back(), p, dmin, dmax, margin)) path.push_back(p);
+  }
+  // Recordings longer than the real ones walk the path again from its start, or back along it
+  // when the way from its end to its start is blocked.
+  const bool again = fv.SegmentUsable(path.back(), path.front(), dmin, dmax, margin);
+  size_t next = path.size() > 1 ? 1 : 0;
+  bool back = false;
   Walker w;
-  w.speed = rng.Uniform(1.0, 1.4);
+  w.speed = rng.Uniform(0.9, 1.2);  // as sequence 3's: the real walks' median 0.95-1.1 m/s
   w.slow_near_sensor = true;
+  w.slow_at_far_end = true;
+  // The real walkers seldom stop (2-3% of their frames from 1.2 to 3.5 m slower than 0.3 m/s) and
+  // walk the path's 19.5 m in about 25 s.
+  w.turn_walking = true;
   w.phase_per_metre = PhasePerMetre(t);
-  w.pose.position = DrawSequence2Waypoint(fv, rng, dmin, dmax, margin, V2(2.5, 0.0));
-  w.pose.heading_rad = rng.Uniform(-kPi, kPi);
+  w.pose.position = path[0];
+  const V2 out = path[next] - path[0];
+  w.pose.heading_rad = std::atan2(out.y(), out.x()) + Deg(rng.Uniform(-20.0, 20.0));
   w.pose.gait_phase = rng.Uniform(0.0, 2.0 * kPi);
-  V2 target = w.pose.position;
-  double pause = 0.0;
+  // The real recordings start with the person standing: 56% of their first 9 frames (0.6 s) are
+  // slower than 0.3 m/s.
+  double pause = rng.Uniform(0.0, 0.6);
   std::vector<BodyPose> poses;
-  const double total = t.frames * t.interval_s;
   double next_frame = 0.0;
   for (double time = 0.0; static_cast<int>(poses.size()) < t.frames; time += kDt) {
     while (static_cast<int>(poses.size()) < t.frames && next_frame <= time + 1e-9) {
@@ -159,18 +194,14 @@ std::vector<BodyPose> Sequence2(const SequenceTiming& t, const FloorView& fv, Rn
       w.Idle(kDt);
       continue;
     }
-    if (w.StepTowards(target, kDt)) {
-      if (time > 0.0 && rng.Bernoulli(0.3)) pause = rng.Uniform(0.4, 1.5);
-      for (int i = 0; i < 60; ++i) {
-        const V2 c = DrawSequence2Waypoint(fv, rng, dmin, dmax, margin, w.pose.position);
-        if ((c - w.pose.position).norm() > 1.0 &&
-            fv.SegmentUsable(w.pose.position, c, dmin, dmax, 0.2)) {
-          target = c;
-          break;
-        }
+    if (w.StepTowards(path[next], kDt) && path.size() > 1) {
+      if (next == path.size() - 1 && again) {
+        next = 0;
+      } else {
+        if (next == 0 || next == path.size() - 1) back = next != 0;
+        next = back ? next - 1 : next + 1;
       }
     }
-    if (time > total + 60.0) break;
   }
   return poses;
 }

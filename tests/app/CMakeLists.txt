@@ -71,6 +71,12 @@ add_test(NAME srl_authors_results_pooled_per_subset_are_fig4s_jacket_row
 set_tests_properties(srl_authors_results_pooled_per_subset_are_fig4s_jacket_row
                      PROPERTIES LABELS app SKIP_RETURN_CODE 77 TIMEOUT 60)
 
+# docs/accuracy.md, The walking pattern of sequence 2: the real walks the generator's plans rest on.
+add_test(NAME srl_authors_walks_give_the_sequence_2_path
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_srl_walks.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(srl_authors_walks_give_the_sequence_2_path
+                     PROPERTIES LABELS app SKIP_RETURN_CODE 77 TIMEOUT 60)
+
 # Issue 5's control check on the main job's demo set: random_label inside the binomial 99% band.
 add_test(NAME random_label_lies_in_the_binomial_band_on_the_demo_set
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_random_label_band.sh ${CMAKE_SOURCE_DIR}

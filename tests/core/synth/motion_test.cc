@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <vector>
 
@@ -26,11 +27,11 @@ View LevelView(double height, double pitch_deg = 0.0) {
 // Half the horizontal field of view of the level sensor above.
 double HalfFov() { return std::atan2(256.0, 365.0); }
 
-Room TestRoom(uint64_t seed, bool home = false) {
+Room TestRoom(uint64_t seed, bool home = false, int distractors = 2) {
   Rng rng(seed);
   RoomOptions o;
   o.home = home;
-  o.distractors = 2;
+  o.distractors = distractors;
   return DrawRoom(o, rng);
 }
 
@@ -157,6 +158,43 @@ TEST(Motion, Sequence2WalksAtWalkingSpeedWithGaitFollowingDistance) {
   }
   EXPECT_LT(max_speed, 1.45);
   EXPECT_GT(path / (t.frames * t.interval_s), 0.5);
+}
+
+// The path all the real subjects of sequence 2 walked (docs/accuracy.md, The walking pattern of
+// sequence 2), in 450 frames at 15 Hz (the real recordings' upper quartile is 406): out from in
+// front of the sensor to the far centre, back to the nearest point, to the far left, along the back
+// to the far right, to the middle left and the middle right, in that order, in a room without
+// props (one at the view's edge may pull a turn inwards); 8.7% of the real frames lie nearer than
+// 0.8 m.
+TEST(Motion, Sequence2WalksTheRealPath) {
+  int frames = 0, near = 0;
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    Rng rng(seed);
+    SequenceTiming t{450, 1.0 / 15.0};
+    const auto poses = PlanSrlSequence(2, t, LevelView(1.2), TestRoom(seed, false, 0), rng);
+    const auto deg = [](const Eigen::Vector2d& p) { return Bearing(p) * 180.0 / std::numbers::pi; };
+    const std::vector<std::pair<const char*, std::function<bool(const Eigen::Vector2d&)>>> turns = {
+        {"far centre", [&](const auto& p) { return p.norm() > 3.3 && std::abs(deg(p)) < 10.0; }},
+        {"nearest", [&](const auto& p) { return p.norm() < 0.8; }},
+        {"far left", [&](const auto& p) { return p.norm() > 2.8 && deg(p) > 15.0; }},
+        {"far right", [&](const auto& p) { return p.norm() > 2.8 && deg(p) < -15.0; }},
+        {"middle left", [&](const auto& p) { return p.norm() < 2.3 && deg(p) > 8.0; }},
+        {"middle right", [&](const auto& p) { return p.norm() < 2.3 && deg(p) < -8.0; }},
+    };
+    SCOPED_TRACE(testing::Message() << "seed " << seed);
+    EXPECT_LT(poses[0].position.norm(), 0.8);
+    EXPECT_LT(std::abs(deg(poses[0].position)), 25.0);
+    size_t reached = 0;
+    for (const BodyPose& pose : poses) {
+      if (reached < turns.size() && turns[reached].second(pose.position)) ++reached;
+      near += pose.position.norm() < 0.8;
+      ++frames;
+    }
+    EXPECT_EQ(reached, turns.size())
+        << "missed " << turns[std::min(reached, turns.size() - 1)].first;
+  }
+  EXPECT_GT(near, 0.05 * frames);
+  EXPECT_LT(near, 0.13 * frames);
 }
 
 // The real walkers of sequence 2 walk at about half their speed nearer than 0.8 m.

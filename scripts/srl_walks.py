@@ -1,0 +1,120 @@
+#!/usr/bin/python3
+"""How the SRL subjects walked in sequences 2 and 3, from the authors' per-frame test results
+(docs/accuracy.md, The walking pattern of sequence 2).
+
+usage: scripts/srl_walks.py [RESULTS.csv]
+
+RESULTS.csv is the CSV that ships as `jacket.yaml` beside the published models
+(../shared/realdata/srl/models/jacket-not-a-model.yaml by default): one row per test frame and
+run, with the frame's identifier person_<n>_<sequence>_<frame> (frames at 15 Hz), the tracker's
+position (x along the sensor's axis, y to its left) and velocity. Each distinct frame counts once.
+Prints per sequence the recordings' lengths and, per distance band, the share of frames, their
+median speed and the share slower than 0.3 m/s, and the median speed by 0.25 m beyond 3 m; then sequence 2's path: at each turn, over the
+persons, the median position and its interquartile range (the turn's frame per person: the
+extreme named, within the stretch of the recording given as shares of its length).
+"""
+import csv
+import math
+import os
+import statistics
+import sys
+from collections import defaultdict
+
+BANDS = [(0.0, 0.8), (0.8, 1.2), (1.2, 1.6), (1.6, 3.5), (3.5, math.inf)]
+# name, stretch of the recording, what is extreme at the turn (smallest key wins)
+TURNS = [
+    ("start", (0.0, 0.0), None),
+    ("straight away", (0.08, 0.25), lambda x, y: -x),
+    ("back, on the left", (0.25, 0.36), lambda x, y: -y),
+    ("nearest", (0.28, 0.45), lambda x, y: math.hypot(x, y)),
+    ("near right", (0.33, 0.47), lambda x, y: y),
+    ("far left", (0.40, 0.62), lambda x, y: -y),
+    ("along the back", (0.55, 0.72), lambda x, y: abs(y)),
+    ("far right", (0.60, 0.80), lambda x, y: y),
+    ("middle left", (0.78, 0.93), lambda x, y: -y),
+    ("across the middle", (0.88, 0.99), lambda x, y: abs(y)),
+    ("middle right, the end", (0.90, 1.0), lambda x, y: y),
+]
+
+
+def read_frames(path):
+    """{(person, sequence): {frame: (x, y, speed)}}"""
+    frames = defaultdict(dict)
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            _, person, sequence, frame = row["identifier"].split("_")
+            frames[(person, int(sequence))][int(frame)] = (
+                float(row["position_x"]), float(row["position_y"]),
+                math.hypot(float(row["velocity_x"]), float(row["velocity_y"])))
+    if not frames:
+        raise ValueError("no test frame")
+    return frames
+
+
+def quartiles(values):
+    q = statistics.quantiles(values, n=4)
+    return q[1], q[0], q[2]
+
+
+def print_bands(walks, sequence):
+    lengths = [max(w) for w in walks]
+    print(f"sequence {sequence}: {len(walks)} recordings, last frame median {quartiles(lengths)[0]:.0f}"
+          f" (quartiles {quartiles(lengths)[1]:.0f}-{quartiles(lengths)[2]:.0f}) at 15 Hz")
+    frames = [f for w in walks for f in w.values()]
+    for lo, hi in BANDS:
+        speeds = [v for x, y, v in frames if lo <= math.hypot(x, y) < hi]
+        slow = sum(v < 0.3 for v in speeds)
+        print(f"  {lo:.1f}-{hi:.1f} m: {100 * len(speeds) / len(frames):4.1f}% of frames, median"
+              f" {statistics.median(speeds):.2f} m/s, {100 * slow / len(speeds):.0f}% slower than 0.3")
+    first = [v for w in walks for f, (_, _, v) in w.items() if f <= 9]
+    near_start = sum(math.hypot(x, y) < 0.8 for w in walks for f, (x, y, _) in w.items()
+                     if f < 0.15 * max(w))
+    print(f"  first 9 frames: {100 * sum(v < 0.3 for v in first) / len(first):.0f}% slower than"
+          f" 0.3 m/s; nearer than 0.8 m in the first 15% of the recording:"
+          f" {100 * near_start / len(frames):.1f}% of all frames")
+    far = []
+    for lo in (3.0, 3.25, 3.5, 3.75):
+        speeds = [v for x, y, v in frames if lo <= math.hypot(x, y) < lo + 0.25]
+        far.append(f"{lo:.2f}-{lo + 0.25:.2f} m {statistics.median(speeds):.2f}")
+    print("  median speed (m/s) beyond 3 m: " + ", ".join(far))
+
+
+def print_path(walks):
+    print("sequence 2's path: turn, median x, y in m (interquartile ranges)")
+    for name, (a, b), key in TURNS:
+        xs, ys = [], []
+        for w in walks:
+            last = max(w)
+            if key is None:
+                first = min(w)
+                candidates = [w[first]] if first <= 5 else []
+            else:
+                candidates = [w[f] for f in w if a <= f / last <= b]
+            if candidates:
+                x, y, _ = min(candidates, key=lambda p: key(p[0], p[1]) if key else 0)
+                xs.append(x)
+                ys.append(y)
+        (mx, x0, x1), (my, y0, y1) = quartiles(xs), quartiles(ys)
+        print(f"  {name:22} {mx:.2f} ({x0:.2f}-{x1:.2f}), {my:+.2f} ({y0:+.2f}..{y1:+.2f});"
+              f" {len(xs)} persons")
+
+
+def main():
+    default = os.path.join(os.path.dirname(__file__), "..", "..", "shared", "realdata", "srl",
+                           "models", "jacket-not-a-model.yaml")
+    path = sys.argv[1] if len(sys.argv) > 1 else default
+    try:
+        frames = read_frames(path)
+    except (OSError, KeyError, ValueError, AttributeError) as e:
+        sys.exit(f"{path}: not the authors' per-frame results ({e})")
+    for sequence in (2, 3):
+        walks = [w for (_, s), w in frames.items() if s == sequence]
+        if len(walks) < 2:
+            sys.exit(f"{path}: fewer than two recordings of sequence {sequence}")
+        print_bands(walks, sequence)
+        if sequence == 2:
+            print_path(walks)
+
+
+if __name__ == "__main__":
+    main()

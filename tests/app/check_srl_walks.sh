@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# docs/accuracy.md, The walking pattern of sequence 2: scripts/srl_walks.py recovers from the SRL
+# authors' per-frame results the figures the generator's sequence-2 plan rests on (core/synth/
+# motion.cc): the recordings' length, the share of frames nearer than 0.8 m, and the path's turns;
+# and a file that is not such a table is refused with one line. Exit 77 (skipped) without
+# ../shared/realdata.
+# usage: check_srl_walks.sh SOURCE_DIR
+set -euo pipefail
+source=$1
+results=$source/../shared/realdata/srl/models/jacket-not-a-model.yaml
+if [[ ! -f $results ]]; then
+  echo "../shared/realdata/srl/models/jacket-not-a-model.yaml is absent: skipped"
+  exit 77
+fi
+out=$(/usr/bin/python3 "$source/scripts/srl_walks.py" "$results")
+echo "$out"
+for expected in "sequence 2: 137 recordings, last frame median 370" \
+  "0.0-0.8 m:  8.7% of frames, median 0.47 m/s" \
+  "straight away          3.76 (3.57-3.86), +0.05" \
+  "far left               3.07 (2.90-3.22), +1.82" \
+  "middle right, the end  1.54 (1.32-1.79), -1.16" \
+  "3.50-3.75 m 0.71" \
+  "first 9 frames: 56% slower than 0.3 m/s" \
+  "sequence 3: 136 recordings, last frame median 290"; do
+  grep -qF -- "$expected" <<<"$out" || {
+    echo "missing: $expected"
+    exit 1
+  }
+done
+[[ $(grep -c "persons$" <<<"$out") -eq 11 ]] || {
+  echo "sequence 2's path does not have 11 turns"
+  exit 1
+}
+bad=$(mktemp)
+trap 'rm -f "$bad"' EXIT
+echo "not,a,table" >"$bad"
+if err=$(/usr/bin/python3 "$source/scripts/srl_walks.py" "$bad" 2>&1); then
+  echo "a file without the results' columns was accepted"
+  exit 1
+fi
+[[ $(wc -l <<<"$err") -eq 1 && $err == "$bad: not the authors' per-frame results"* ]] || {
+  echo "refusal was not one line naming the file: $err"
+  exit 1
+}
