@@ -100,11 +100,13 @@ std::vector<BodyPose> Sequence1(const SequenceTiming& t, const FloorView& fv, Rn
     p = d * Dir(b);
     if (fv.Free(p, 0.4) && fv.InView(p, 0.4)) break;
   }
-  const double start = Deg(45.0) * rng.Index(8) + Deg(rng.Uniform(-4.0, 4.0));
+  const int step = rng.Index(8);
+  const double start = Deg(45.0) * step + Deg(rng.Uniform(-4.0, 4.0));
   std::vector<BodyPose> poses;
   for (int k = 0; k < t.frames; ++k) {
     BodyPose pose;
-    pose.position = p + V2(rng.Uniform(-0.01, 0.01), rng.Uniform(-0.01, 0.01));
+    const double dy = rng.Uniform(-0.01, 0.01);
+    pose.position = p + V2(rng.Uniform(-0.01, 0.01), dy);
     // Clockwise seen from above: the counter-clockwise orientation decreases.
     pose.heading_rad = WrapAngle(FacingSensor(p) + start - Deg(45.0) * k);
     poses.push_back(pose);
@@ -137,7 +139,8 @@ constexpr PathTurn kSequence2Path[] = {
 // until it lies on the usable floor, as the real walkers go to the view's edge (or a prop).
 V2 PlaceTurn(const PathTurn& turn, const FloorView& fv, Rng& rng, double dmin, double dmax,
              double margin) {
-  const V2 drawn(rng.Normal(turn.x, turn.sd_x), rng.Normal(turn.y, turn.sd_y));
+  const double y = rng.Normal(turn.y, turn.sd_y);
+  const V2 drawn(rng.Normal(turn.x, turn.sd_x), y);
   const double d = std::clamp(drawn.norm(), dmin, dmax), b = std::atan2(drawn.y(), drawn.x());
   for (double share = 1.0; share > 0.0; share -= 0.05) {
     const V2 p = d * Dir(b * share);

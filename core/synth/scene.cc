@@ -190,7 +190,8 @@ void PlaceOutsideWalkingArea(const Room& room, const RoomOptions& o, Rng& rng, P
     bearing = rng.Uniform(-0.5, 0.5);
   } else {
     distance = rng.Uniform(std::max(1.5, o.keep_clear_near), o.keep_clear_far);
-    bearing = (rng.Bernoulli(0.5) ? 1.0 : -1.0) * rng.Uniform(0.68, 0.85);
+    const double side = rng.Bernoulli(0.5) ? 1.0 : -1.0;
+    bearing = side * rng.Uniform(0.68, 0.85);
   }
   p.position = distance * Eigen::Vector2d(std::cos(bearing), std::sin(bearing));
   p.yaw_rad = std::atan2(-p.position.y(), -p.position.x()) + rng.Uniform(-0.6, 0.6);

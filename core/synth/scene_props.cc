@@ -115,8 +115,8 @@ void Shelf(Rng& rng, Builder& b) {
       const double w = rng.Uniform(0.015, 0.045);
       const double bh = rng.Uniform(0.16, 0.28);
       if (rng.Bernoulli(0.8)) {
-        const Material book =
-            Colour(rng.Uniform(0.1, 0.8), rng.Uniform(0.1, 0.7), rng.Uniform(0.1, 0.7), 0.1, 0.2);
+        const double blue = rng.Uniform(0.1, 0.7), green = rng.Uniform(0.1, 0.7);
+        const Material book = Colour(rng.Uniform(0.1, 0.8), green, blue, 0.1, 0.2);
         b.Box({0.02, y + w, z + 0.012 + 0.5 * bh}, {0.12, w, 0.5 * bh}, book);
       }
       y += 2.0 * w + 0.002;
@@ -163,15 +163,16 @@ void Plant(Rng& rng, Builder& b) {
   const Material stem = Colour(0.3, 0.22, 0.12, 0.3);
   b.prims.push_back(
       MakeRoundCone({0, 0, pot_h - 0.05}, 0.025, {0, 0, height - 0.15}, 0.012, stem, b.part));
-  const Material leaf =
-      Colour(rng.Uniform(0.1, 0.25), rng.Uniform(0.3, 0.45), rng.Uniform(0.08, 0.2), 0.6);
+  const double leaf_blue = rng.Uniform(0.08, 0.2), leaf_green = rng.Uniform(0.3, 0.45);
+  const Material leaf = Colour(rng.Uniform(0.1, 0.25), leaf_green, leaf_blue, 0.6);
   const int leaves = 6 + rng.Index(5);
   for (int i = 0; i < leaves; ++i) {
     const double a = rng.Uniform(0.0, 2.0 * kPi);
     const double z = rng.Uniform(pot_h + 0.35, height);
     const double out = rng.Uniform(0.05, 0.2) * (1.2 - (z - pot_h) / height);
     const V3 c(out * std::cos(a), out * std::sin(a), z);
-    const V3 radii(rng.Uniform(0.1, 0.2), rng.Uniform(0.07, 0.12), rng.Uniform(0.04, 0.08));
+    const double rz = rng.Uniform(0.04, 0.08), ry = rng.Uniform(0.07, 0.12);
+    const V3 radii(rng.Uniform(0.1, 0.2), ry, rz);
     b.prims.push_back(MakeEllipsoid(c, radii, RotZ(a) * RotY(rng.Uniform(-0.6, 0.6)),
                                     Jitter(leaf, rng, 0.2), b.part));
   }

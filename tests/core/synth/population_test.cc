@@ -485,7 +485,7 @@ TEST(Population, GarmentPatternsFollowPedestriansShares) {
       }
     }
   }
-  const auto expect_share = [n](int count, double share, const char* what) {
+  const auto expect_share = [](int count, double share, const char* what) {
     EXPECT_NEAR(count / static_cast<double>(n), share, 4.0 * std::sqrt(share * (1 - share) / n))
         << what;
   };
