@@ -8,8 +8,9 @@ RESULTS.csv is the CSV that ships as `jacket.yaml` beside the published models
 (../shared/realdata/srl/models/jacket-not-a-model.yaml by default): one row per test frame and
 run, with the frame's identifier person_<n>_<sequence>_<frame> (frames at 15 Hz), the tracker's
 position (x along the sensor's axis, y to its left) and velocity. Each distinct frame counts once.
-Prints per sequence the recordings' lengths and, per distance band, the share of frames, their
-median speed and the share slower than 0.3 m/s, and the median speed by 0.25 m beyond 3 m; then sequence 2's path: at each turn, over the
+Prints the recordings' lengths of sequences 1 and 4; for sequences 2 and 3 their lengths and,
+per distance band, the share of frames, their median speed and the share slower than 0.3 m/s,
+and the median speed by 0.25 m beyond 3 m; then sequence 2's path: at each turn, over the
 persons, the median position and its interquartile range (the turn's frame per person: the
 extreme named, within the stretch of the recording given as shares of its length).
 """
@@ -107,6 +108,12 @@ def main():
         frames = read_frames(path)
     except (OSError, KeyError, ValueError, AttributeError) as e:
         sys.exit(f"{path}: not the authors' per-frame results ({e})")
+    for sequence in (1, 4):
+        lengths = [max(w) for (_, s), w in frames.items() if s == sequence]
+        if len(lengths) >= 2:
+            m, lo, hi = quartiles(lengths)
+            print(f"sequence {sequence}: {len(lengths)} recordings, last frame median {m:.0f}"
+                  f" (quartiles {lo:.0f}-{hi:.0f})")
     for sequence in (2, 3):
         walks = [w for (_, s), w in frames.items() if s == sequence]
         if len(walks) < 2:

@@ -21,7 +21,8 @@ for expected in "sequence 2: 137 recordings, last frame median 370" \
   "middle right, the end  1.54 (1.32-1.79), -1.16" \
   "3.50-3.75 m 0.71" \
   "first 9 frames: 56% slower than 0.3 m/s" \
-  "sequence 3: 136 recordings, last frame median 290"; do
+  "sequence 3: 136 recordings, last frame median 290" \
+  "sequence 4: 121 recordings, last frame median 200"; do
   grep -qF -- "$expected" <<<"$out" || {
     echo "missing: $expected"
     exit 1
