@@ -57,10 +57,14 @@ def quartiles(values):
     return q[1], q[0], q[2]
 
 
+def print_lengths(walks, sequence, unit=""):
+    m, lo, hi = quartiles([max(w) for w in walks])
+    print(f"sequence {sequence}: {len(walks)} recordings, last frame median {m:.0f}"
+          f" (quartiles {lo:.0f}-{hi:.0f}){unit}")
+
+
 def print_bands(walks, sequence):
-    lengths = [max(w) for w in walks]
-    print(f"sequence {sequence}: {len(walks)} recordings, last frame median {quartiles(lengths)[0]:.0f}"
-          f" (quartiles {quartiles(lengths)[1]:.0f}-{quartiles(lengths)[2]:.0f}) at 15 Hz")
+    print_lengths(walks, sequence, " at 15 Hz")
     frames = [f for w in walks for f in w.values()]
     for lo, hi in BANDS:
         speeds = [v for x, y, v in frames if lo <= math.hypot(x, y) < hi]
@@ -92,7 +96,8 @@ def print_path(walks):
             else:
                 candidates = [w[f] for f in w if a <= f / last <= b]
             if candidates:
-                x, y, _ = min(candidates, key=lambda p: key(p[0], p[1]) if key else 0)
+                x, y, _ = candidates[0] if key is None else min(
+                    candidates, key=lambda p: key(p[0], p[1]))
                 xs.append(x)
                 ys.append(y)
         (mx, x0, x1), (my, y0, y1) = quartiles(xs), quartiles(ys)
@@ -108,14 +113,14 @@ def main():
         frames = read_frames(path)
     except (OSError, KeyError, ValueError, AttributeError) as e:
         sys.exit(f"{path}: not the authors' per-frame results ({e})")
+    def walks_of(sequence):
+        return [w for (_, s), w in frames.items() if s == sequence]
+
     for sequence in (1, 4):
-        lengths = [max(w) for (_, s), w in frames.items() if s == sequence]
-        if len(lengths) >= 2:
-            m, lo, hi = quartiles(lengths)
-            print(f"sequence {sequence}: {len(lengths)} recordings, last frame median {m:.0f}"
-                  f" (quartiles {lo:.0f}-{hi:.0f})")
+        if len(walks_of(sequence)) >= 2:
+            print_lengths(walks_of(sequence), sequence)
     for sequence in (2, 3):
-        walks = [w for (_, s), w in frames.items() if s == sequence]
+        walks = walks_of(sequence)
         if len(walks) < 2:
             sys.exit(f"{path}: fewer than two recordings of sequence {sequence}")
         print_bands(walks, sequence)

@@ -5,6 +5,7 @@
 # Exit 77 (skipped) without ../shared/realdata.
 # usage: check_srl_results_by_subset.sh SOURCE_DIR
 set -euo pipefail
+source "$(dirname "$(readlink -f "$0")")/srl_results_checks.sh"
 source=$1
 results=$source/../shared/realdata/srl/models/jacket-not-a-model.yaml
 if [[ ! -f $results ]]; then
@@ -22,14 +23,4 @@ for expected in "(1) 60.8%" "(1)-(3) 59.3%" "(1)-(4) 59.0%" "d>0.8m 59.1%"; do
     exit 1
   fi
 done
-bad=$(mktemp)
-trap 'rm -f "$bad"' EXIT
-echo "not,a,table" >"$bad"
-if err=$(/usr/bin/python3 "$source/scripts/srl_results_by_subset.py" "$bad" 2>&1); then
-  echo "a file without the results' columns was accepted"
-  exit 1
-fi
-[[ $(wc -l <<<"$err") -eq 1 && $err == "$bad: not the authors' per-frame results"* ]] || {
-  echo "refusal was not one line naming the file: $err"
-  exit 1
-}
+refuses_a_file_that_is_not_the_results "$source/scripts/srl_results_by_subset.py"

@@ -6,6 +6,7 @@
 # ../shared/realdata.
 # usage: check_srl_walks.sh SOURCE_DIR
 set -euo pipefail
+source "$(dirname "$(readlink -f "$0")")/srl_results_checks.sh"
 source=$1
 results=$source/../shared/realdata/srl/models/jacket-not-a-model.yaml
 if [[ ! -f $results ]]; then
@@ -32,14 +33,4 @@ done
   echo "sequence 2's path does not have 11 turns"
   exit 1
 }
-bad=$(mktemp)
-trap 'rm -f "$bad"' EXIT
-echo "not,a,table" >"$bad"
-if err=$(/usr/bin/python3 "$source/scripts/srl_walks.py" "$bad" 2>&1); then
-  echo "a file without the results' columns was accepted"
-  exit 1
-fi
-[[ $(wc -l <<<"$err") -eq 1 && $err == "$bad: not the authors' per-frame results"* ]] || {
-  echo "refusal was not one line naming the file: $err"
-  exit 1
-}
+refuses_a_file_that_is_not_the_results "$source/scripts/srl_walks.py"
