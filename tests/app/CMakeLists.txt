@@ -138,3 +138,10 @@ add_test(NAME detect_shards_merge_to_the_unsharded_project
                  ${TESSERA_DETECT_PROJECT_DIR} ${CMAKE_BINARY_DIR}/test_data/detect_shards)
 set_tests_properties(detect_shards_merge_to_the_unsharded_project PROPERTIES
                      LABELS app FIXTURES_REQUIRED detect_project TIMEOUT 600)
+
+# docs/accuracy.md, Pattern contrast and distance, Colour across the sequences: their scripts.
+add_test(NAME colour_scripts_read_a_synthetic_export
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_colour_scripts.sh ${CMAKE_SOURCE_DIR}
+                 ${TESSERA_TINY_PROJECT_DIR})
+set_tests_properties(colour_scripts_read_a_synthetic_export
+                     PROPERTIES LABELS app FIXTURES_REQUIRED tiny_project TIMEOUT 120)

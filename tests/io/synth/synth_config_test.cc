@@ -68,10 +68,13 @@ TEST_F(SynthConfigTest, SrlConfigHasThePapersSize) {
   EXPECT_EQ(c.population.persons, 137);
   EXPECT_EQ(c.population.subjects, 118);
   EXPECT_EQ(c.srl_sequences[0].frames, 8);
-  for (int i = 1; i < 4; ++i) {
-    EXPECT_EQ(c.srl_sequences[static_cast<size_t>(i)].frames, 100);
-    EXPECT_EQ(c.srl_sequences[static_cast<size_t>(i)].step, 5);
-    EXPECT_EQ(c.srl_sequences[static_cast<size_t>(i)].rate_hz, 15.0);
+  // Sequences 2-4 last as long as the real recordings' medians (docs/accuracy.md, Recording
+  // lengths), at 15 Hz subsampled by 5.
+  const int real_frames_at_15_hz[] = {370, 290, 200};
+  for (size_t i = 1; i < 4; ++i) {
+    EXPECT_EQ(c.srl_sequences[i].frames * c.srl_sequences[i].step, real_frames_at_15_hz[i - 1]);
+    EXPECT_EQ(c.srl_sequences[i].step, 5);
+    EXPECT_EQ(c.srl_sequences[i].rate_hz, 15.0);
   }
   EXPECT_EQ(c.home.recordings, 0);
   EXPECT_TRUE(c.srl_layout);

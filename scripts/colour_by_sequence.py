@@ -1,0 +1,93 @@
+#!/usr/bin/python3
+"""A person cloud's mean colour per SRL sequence and gender (docs/accuracy.md, Colour across
+the sequences).
+
+Reads a `tessera export` dataset and prints, per sequence, the mean Y', Cb and Cr of the clouds
+(Rec. 601, as the Y'CbCr features compute them) for men and women, and how well a person's mean
+in sequence 1 predicts theirs in the other sequences. A colour model trained on all four
+sequences learns one relation between colour and gender; if that relation changes from one
+sequence to the next, what it learns on one misleads it on another.
+
+Usage: colour_by_sequence.py DATASET.h5
+"""
+
+import argparse
+import sys
+
+import h5py
+import numpy as np
+
+MIN_POINTS = 50
+CHANNELS = {
+    "Y'": (0.299, 0.587, 0.114, 0.0),
+    "Cb": (-0.168736, -0.331264, 0.5, 128.0),
+    "Cr": (0.5, -0.418688, -0.081312, 128.0),
+}
+
+
+def fail(message):
+    print(f"colour_by_sequence.py: {message}", file=sys.stderr)
+    sys.exit(1)
+
+
+def read_means(dataset_file):
+    """Per sample: person code, sequence, gender label, and the cloud's mean of each channel."""
+    try:
+        f = h5py.File(dataset_file, "r")
+    except OSError as e:
+        fail(f"{dataset_file}: not an HDF5 file ({e})")
+    with f:
+        for name in ("clouds/offsets", "samples/sequence", "labels/gender"):
+            if name not in f:
+                fail(f"{dataset_file}: not a Tessera dataset with a gender label (no /{name})")
+        offsets = f["clouds/offsets"][:]
+        rgb = f["clouds/rgb"]
+        codes = np.array([c.decode("utf-8") for c in f["samples/person"][:]])
+        sequence = f["samples/sequence"][:]
+        gender = f["labels/gender"][:]
+        means = {name: np.full(len(codes), np.nan) for name in CHANNELS}
+        for i in range(len(codes)):
+            if offsets[i + 1] - offsets[i] < MIN_POINTS:
+                continue
+            c = rgb[offsets[i]:offsets[i + 1]].astype(np.float64).mean(axis=0)
+            for name, (r, g, b, offset) in CHANNELS.items():
+                means[name][i] = r * c[0] + g * c[1] + b * c[2] + offset
+    return codes, sequence, gender, means
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("dataset")
+    args = parser.parse_args()
+    codes, sequence, gender, means = read_means(args.dataset)
+    sequences = [s for s in (1, 2, 3, 4) if (sequence == s).any()]
+    if 1 not in sequences:
+        fail(f"{args.dataset}: has no sequence-1 samples")
+    persons = sorted(set(codes))
+    for name, value in means.items():
+        print(f"{name}:")
+        for s in sequences:
+            chosen = (sequence == s) & ~np.isnan(value)
+            men, women = value[chosen & (gender == 1)], value[chosen & (gender == 0)]
+            if len(men) == 0 or len(women) == 0:
+                continue
+            print(f"  sequence {s}: men {men.mean():6.1f}, women {women.mean():6.1f}, "
+                  f"men - women {men.mean() - women.mean():+5.1f}")
+        per_person = {}
+        for s in sequences:
+            per_person[s] = np.array([
+                np.nanmean(value[(codes == p) & (sequence == s)])
+                if ((codes == p) & (sequence == s) & ~np.isnan(value)).any() else np.nan
+                for p in persons])
+        for s in sequences[1:]:
+            both = ~np.isnan(per_person[1]) & ~np.isnan(per_person[s])
+            if both.sum() < 3:
+                continue
+            r = np.corrcoef(per_person[1][both], per_person[s][both])[0, 1]
+            gap = np.abs(per_person[1][both] - per_person[s][both]).mean()
+            print(f"  a person's mean, sequence 1 against {s}: r = {r:.2f}, "
+                  f"mean absolute difference {gap:.1f}")
+
+
+if __name__ == "__main__":
+    main()
