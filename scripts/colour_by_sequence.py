@@ -3,8 +3,9 @@
 the sequences).
 
 Reads a `tessera export` dataset and prints, per sequence, the mean Y', Cb and Cr of the clouds
-(Rec. 601, as the Y'CbCr features compute them) for men and women, and how well a person's mean
-in sequence 1 predicts theirs in the other sequences. A colour model trained on all four
+(Rec. 601, as the Y'CbCr features compute them) for men and women, how well a person's mean
+in sequence 1 predicts theirs in the other sequences, and men's minus women's mean Y' by height
+above the floor (the crop frame's z, in bands of 0.2 m). A colour model trained on all four
 sequences learns one relation between colour and gender; if that relation changes from one
 sequence to the next, what it learns on one misleads it on another.
 
@@ -18,6 +19,9 @@ import h5py
 import numpy as np
 
 MIN_POINTS = 50
+BAND = 0.2  # m of height
+BANDS = 10
+MIN_BAND_POINTS = 20
 CHANNELS = {
     "Y'": (0.299, 0.587, 0.114, 0.0),
     "Cb": (-0.168736, -0.331264, 0.5, 128.0),
@@ -30,8 +34,13 @@ def fail(message):
     sys.exit(1)
 
 
+def luma(rgb):
+    return 0.299 * rgb[:, 0] + 0.587 * rgb[:, 1] + 0.114 * rgb[:, 2]
+
+
 def read_means(dataset_file):
-    """Per sample: person code, sequence, gender label, and the cloud's mean of each channel."""
+    """Per sample: person code, sequence, gender label, the cloud's mean of each channel, and
+    its mean Y' per height band (NaN where the band has few points)."""
     try:
         f = h5py.File(dataset_file, "r")
     except OSError as e:
@@ -42,24 +51,33 @@ def read_means(dataset_file):
                 fail(f"{dataset_file}: not a Tessera dataset with a gender label (no /{name})")
         offsets = f["clouds/offsets"][:]
         rgb = f["clouds/rgb"]
+        xyz = f["clouds/xyz"]
         codes = np.array([c.decode("utf-8") for c in f["samples/person"][:]])
         sequence = f["samples/sequence"][:]
         gender = f["labels/gender"][:]
         means = {name: np.full(len(codes), np.nan) for name in CHANNELS}
+        by_height = np.full((len(codes), BANDS), np.nan)
         for i in range(len(codes)):
             if offsets[i + 1] - offsets[i] < MIN_POINTS:
                 continue
-            c = rgb[offsets[i]:offsets[i + 1]].astype(np.float64).mean(axis=0)
+            colours = rgb[offsets[i]:offsets[i + 1]].astype(np.float64)
+            c = colours.mean(axis=0)
             for name, (r, g, b, offset) in CHANNELS.items():
                 means[name][i] = r * c[0] + g * c[1] + b * c[2] + offset
-    return codes, sequence, gender, means
+            band = np.floor(xyz[offsets[i]:offsets[i + 1], 2] / BAND).astype(int)
+            y = luma(colours)
+            for k in range(BANDS):
+                inside = band == k
+                if inside.sum() >= MIN_BAND_POINTS:
+                    by_height[i, k] = y[inside].mean()
+    return codes, sequence, gender, means, by_height
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("dataset")
     args = parser.parse_args()
-    codes, sequence, gender, means = read_means(args.dataset)
+    codes, sequence, gender, means, by_height = read_means(args.dataset)
     sequences = [s for s in (1, 2, 3, 4) if (sequence == s).any()]
     if 1 not in sequences:
         fail(f"{args.dataset}: has no sequence-1 samples")
@@ -87,6 +105,15 @@ def main():
             gap = np.abs(per_person[1][both] - per_person[s][both]).mean()
             print(f"  a person's mean, sequence 1 against {s}: r = {r:.2f}, "
                   f"mean absolute difference {gap:.1f}")
+    print("Y', men - women by height (clouds with points there):")
+    for k in range(BANDS):
+        cells = []
+        for s in sequences:
+            chosen = (sequence == s) & ~np.isnan(by_height[:, k])
+            men, women = by_height[chosen & (gender == 1), k], by_height[chosen & (gender == 0), k]
+            cells.append(f"seq {s} {men.mean() - women.mean():+5.1f} ({chosen.sum():4d})"
+                         if len(men) and len(women) else f"seq {s}     -")
+        print(f"  {k * BAND:.1f}-{(k + 1) * BAND:.1f} m: " + ", ".join(cells))
 
 
 if __name__ == "__main__":

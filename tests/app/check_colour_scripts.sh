@@ -61,4 +61,8 @@ done
   echo "expected sequence 1 against 2, 3 and 4 for each of Y', Cb and Cr"
   exit 1
 }
+[[ $(grep -cE "^  [0-9]\.[0-9]-[0-9]\.[0-9] m: seq 1 " <<<"$out") -eq 10 ]] || {
+  echo "expected men - women by height in 10 bands"
+  exit 1
+}
 refused_with_one_line "$by_sequence" "$bad/not.h5: not an HDF5 file" "$bad/not.h5"
