@@ -8,7 +8,7 @@ RESULTS.csv is the CSV that ships as `jacket.yaml` beside the published models
 (../shared/realdata/srl/models/jacket-not-a-model.yaml by default): one row per test frame and
 run, with the frame's identifier person_<n>_<sequence>_<frame> (frames at 15 Hz), the tracker's
 position (x along the sensor's axis, y to its left) and velocity. Each distinct frame counts once.
-Prints the recordings' lengths of sequences 1 and 4; for sequences 2 and 3 their lengths and,
+Prints the recordings' lengths and distances of sequences 1 and 4; for sequences 2 and 3 their lengths and,
 per distance band, the share of frames, their median speed and the share slower than 0.3 m/s,
 and the median speed by 0.25 m beyond 3 m; then sequence 2's path: at each turn, over the
 persons, the median position and its interquartile range (the turn's frame per person: the
@@ -61,6 +61,13 @@ def print_lengths(walks, sequence, unit=""):
     m, lo, hi = quartiles([max(w) for w in walks])
     print(f"sequence {sequence}: {len(walks)} recordings, last frame median {m:.0f}"
           f" (quartiles {lo:.0f}-{hi:.0f}){unit}")
+
+
+def print_distances(walks, sequence):
+    distances = sorted(math.hypot(x, y) for w in walks for x, y, _ in w.values())
+    cuts = [distances[int(q * (len(distances) - 1))] for q in (0.1, 0.25, 0.5, 0.75, 0.9)]
+    print(f"sequence {sequence} distances (m), 10th/25th/50th/75th/90th percentile: "
+          + " / ".join(f"{d:.2f}" for d in cuts))
 
 
 def print_bands(walks, sequence):
@@ -119,6 +126,7 @@ def main():
     for sequence in (1, 4):
         if len(walks_of(sequence)) >= 2:
             print_lengths(walks_of(sequence), sequence)
+            print_distances(walks_of(sequence), sequence)
     for sequence in (2, 3):
         walks = walks_of(sequence)
         if len(walks) < 2:

@@ -23,7 +23,8 @@ for expected in "sequence 2: 137 recordings, last frame median 370" \
   "3.50-3.75 m 0.71" \
   "first 9 frames: 56% slower than 0.3 m/s" \
   "sequence 3: 136 recordings, last frame median 290" \
-  "sequence 4: 121 recordings, last frame median 200"; do
+  "sequence 4: 121 recordings, last frame median 200" \
+  "sequence 4 distances (m), 10th/25th/50th/75th/90th percentile: 0.21 / 0.36 / 0.82 / 1.85 / 2.41"; do
   grep -qF -- "$expected" <<<"$out" || {
     echo "missing: $expected"
     exit 1
