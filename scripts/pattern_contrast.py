@@ -1,11 +1,10 @@
 #!/usr/bin/python3
 """How a garment pattern's contrast in the cloud changes with distance (docs/accuracy.md,
-Pattern contrast and the colour camera).
+Pattern contrast and distance).
 
 Reads a `tessera export` dataset of a synthetic set and the set's persons.json, and prints, per
 distance band, the median spread of luma (Y', as the Y'CbCr features compute it) over the points
-of the torso and of the thighs, for persons whose garment there is plain and for those whose
-garment is patterned. A model that learns this spread learns the pattern at the distances it was
+in the middle of the torso and of the thighs, per pattern of the garment seen there. A model that learns this spread learns the pattern at the distances it was
 trained on; if the spread falls with distance, the feature means something else at every distance.
 
 Usage: pattern_contrast.py DATASET.h5 PERSONS.json
@@ -38,13 +37,13 @@ def visible_patterns(persons_file):
             persons = json.load(f)["persons"]
     except (OSError, ValueError, KeyError) as e:
         fail(f"{persons_file}: not a synth persons.json ({e})")
-    patterned = {}
+    patterns = {}
     for p in persons:
         look = p["appearance"]
         kinds = look["patterns"]
         upper = kinds["outer"] if look["outer"] != "none" else kinds["top"]
-        patterned[p["code"]] = {"torso": upper, "thighs": kinds["bottom"]}
-    return patterned
+        patterns[p["code"]] = {"torso": upper, "thighs": kinds["bottom"]}
+    return patterns
 
 
 def luma_spreads(dataset_file):
@@ -83,15 +82,15 @@ def main():
     parser.add_argument("dataset")
     parser.add_argument("persons")
     args = parser.parse_args()
-    patterned = visible_patterns(args.persons)
+    patterns = visible_patterns(args.persons)
     codes, distance, spreads = luma_spreads(args.dataset)
-    unknown = sorted({c for c in codes if c not in patterned})
+    unknown = sorted({c for c in codes if c not in patterns})
     if unknown:
         fail(f"{args.persons}: has no person {unknown[0]} of {args.dataset}")
     print("median luma spread (0-255) in the middle of the body, by pattern and distance "
           "(samples)")
     for band in BANDS:
-        kinds = np.array([patterned[c][band] for c in codes])
+        kinds = np.array([patterns[c][band] for c in codes])
         print(f"{band}:")
         for kind in sorted(set(kinds), key=lambda k: (k != "plain", k)):
             cells = []
@@ -101,6 +100,7 @@ def main():
                 cells.append(f"{lo:.1f}-{hi:.1f} m {np.median(chosen):5.1f} ({len(chosen):4d})"
                              if len(chosen) else f"{lo:.1f}-{hi:.1f} m     -")
             print(f"  {kind:18s} " + ", ".join(cells))
+
 
 if __name__ == "__main__":
     main()
