@@ -13,6 +13,7 @@ Usage: colour_by_sequence.py DATASET.h5
 """
 
 import argparse
+import os
 import sys
 
 import h5py
@@ -41,6 +42,8 @@ def luma(rgb):
 def read_means(dataset_file):
     """Per sample: person code, sequence, gender label, the cloud's mean of each channel, and
     its mean Y' per height band (NaN where the band has few points)."""
+    if not os.path.isfile(dataset_file):
+        fail(f"{dataset_file}: no such file")
     try:
         f = h5py.File(dataset_file, "r")
     except OSError as e:

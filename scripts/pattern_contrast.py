@@ -12,6 +12,7 @@ Usage: pattern_contrast.py DATASET.h5 PERSONS.json
 
 import argparse
 import json
+import os
 import sys
 
 import h5py
@@ -48,6 +49,8 @@ def visible_patterns(persons_file):
 
 def luma_spreads(dataset_file):
     """Per sample: person code, distance, and the luma spread in each band (NaN if few points)."""
+    if not os.path.isfile(dataset_file):
+        fail(f"{dataset_file}: no such file")
     try:
         f = h5py.File(dataset_file, "r")
     except OSError as e:

@@ -66,3 +66,4 @@ done
   exit 1
 }
 refused_with_one_line "$by_sequence" "$bad/not.h5: not an HDF5 file" "$bad/not.h5"
+refused_with_one_line "$by_sequence" "$bad/absent.h5: no such file" "$bad/absent.h5"
