@@ -5,7 +5,8 @@ the sequences).
 Reads a `tessera export` dataset and prints, per sequence, the mean Y', Cb and Cr of the clouds
 (Rec. 601, as the Y'CbCr features compute them) for men and women, how well a person's mean
 in sequence 1 predicts theirs in the other sequences, and men's minus women's mean Y' by height
-above the floor (the crop frame's z, in bands of 0.2 m). A colour model trained on all four
+above the floor (the crop frame's z, in bands of 0.2 m), and in the head band (1.4-1.6 m)
+apart for persons facing the sensor and turned away from it. A colour model trained on all four
 sequences learns one relation between colour and gender; if that relation changes from one
 sequence to the next, what it learns on one misleads it on another.
 
@@ -23,6 +24,7 @@ MIN_POINTS = 50
 BAND = 0.2  # m of height
 BANDS = 10
 MIN_BAND_POINTS = 20
+HEAD_BAND = 7  # 1.4-1.6 m: a woman's face, a man's chin and neck
 CHANNELS = {
     "Y'": (0.299, 0.587, 0.114, 0.0),
     "Cb": (-0.168736, -0.331264, 0.5, 128.0),
@@ -40,8 +42,8 @@ def luma(rgb):
 
 
 def read_means(dataset_file):
-    """Per sample: person code, sequence, gender label, the cloud's mean of each channel, and
-    its mean Y' per height band (NaN where the band has few points)."""
+    """Per sample: person code, sequence, orientation, gender label, the cloud's mean of each
+    channel, and its mean Y' per height band (NaN where the band has few points)."""
     if not os.path.isfile(dataset_file):
         fail(f"{dataset_file}: no such file")
     try:
@@ -57,6 +59,7 @@ def read_means(dataset_file):
         xyz = f["clouds/xyz"]
         codes = np.array([c.decode("utf-8") for c in f["samples/person"][:]])
         sequence = f["samples/sequence"][:]
+        orientation = f["samples/orientation_deg"][:]
         gender = f["labels/gender"][:]
         means = {name: np.full(len(codes), np.nan) for name in CHANNELS}
         by_height = np.full((len(codes), BANDS), np.nan)
@@ -73,14 +76,14 @@ def read_means(dataset_file):
                 inside = band == k
                 if inside.sum() >= MIN_BAND_POINTS:
                     by_height[i, k] = y[inside].mean()
-    return codes, sequence, gender, means, by_height
+    return codes, sequence, orientation, gender, means, by_height
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("dataset")
     args = parser.parse_args()
-    codes, sequence, gender, means, by_height = read_means(args.dataset)
+    codes, sequence, orientation, gender, means, by_height = read_means(args.dataset)
     sequences = [s for s in (1, 2, 3, 4) if (sequence == s).any()]
     if 1 not in sequences:
         fail(f"{args.dataset}: has no sequence-1 samples")
@@ -117,6 +120,17 @@ def main():
             cells.append(f"seq {s} {men.mean() - women.mean():+5.1f} ({chosen.sum():4d})"
                          if len(men) and len(women) else f"seq {s}     -")
         print(f"  {k * BAND:.1f}-{(k + 1) * BAND:.1f} m: " + ", ".join(cells))
+    turned = np.abs((orientation + 180.0) % 360.0 - 180.0)
+    head = by_height[:, HEAD_BAND]
+    print(f"Y' at {HEAD_BAND * BAND:.1f}-{(HEAD_BAND + 1) * BAND:.1f} m by orientation"
+          " (men, women, men - women, clouds):")
+    for s in sequences:
+        for name, chosen in (("facing the sensor", turned <= 45), ("turned away", turned >= 135)):
+            chosen = chosen & (sequence == s) & ~np.isnan(head)
+            men, women = head[chosen & (gender == 1)], head[chosen & (gender == 0)]
+            if len(men) and len(women):
+                print(f"  sequence {s}, {name}: {men.mean():.1f}, {women.mean():.1f}, "
+                      f"{men.mean() - women.mean():+.1f} ({chosen.sum()})")
 
 
 if __name__ == "__main__":

@@ -8,11 +8,12 @@ RESULTS.csv is the CSV that ships as `jacket.yaml` beside the published models
 (../shared/realdata/srl/models/jacket-not-a-model.yaml by default): one row per test frame and
 run, with the frame's identifier person_<n>_<sequence>_<frame> (frames at 15 Hz), the tracker's
 position (x along the sensor's axis, y to its left) and velocity. Each distinct frame counts once.
-Prints the recordings' lengths and distances of sequences 1 and 4; for sequences 2 and 3 their lengths and,
-per distance band, the share of frames, their median speed and the share slower than 0.3 m/s,
-and the median speed by 0.25 m beyond 3 m; then sequence 2's path: at each turn, over the
-persons, the median position and its interquartile range (the turn's frame per person: the
-extreme named, within the stretch of the recording given as shares of its length).
+Prints the recordings' lengths and distances of sequences 1 and 4; for sequences 2 and 3 their
+lengths and, per distance band, the share of frames, their median speed and the share slower
+than 0.3 m/s, and the median speed by 0.25 m beyond 3 m; then sequence 2's path: at each turn,
+over the persons, the median position and its interquartile range (the turn's frame per person:
+the extreme named, within the stretch of the recording given as shares of its length); last,
+how the tracker's orientations of sequences 2-4 are spread.
 """
 import csv
 import math
@@ -39,17 +40,31 @@ TURNS = [
 
 
 def read_frames(path):
-    """{(person, sequence): {frame: (x, y, speed)}}"""
-    frames = defaultdict(dict)
+    """{(person, sequence): {frame: (x, y, speed)}}, and the tracker's orientation in degrees
+    (0 facing the sensor) per (person, sequence) and frame."""
+    frames, orientations = defaultdict(dict), defaultdict(dict)
     with open(path, newline="") as f:
         for row in csv.DictReader(f):
             _, person, sequence, frame = row["identifier"].split("_")
-            frames[(person, int(sequence))][int(frame)] = (
+            key = (person, int(sequence))
+            frames[key][int(frame)] = (
                 float(row["position_x"]), float(row["position_y"]),
                 math.hypot(float(row["velocity_x"]), float(row["velocity_y"])))
+            orientations[key][int(frame)] = float(row["orientation"])
     if not frames:
         raise ValueError("no test frame")
-    return frames
+    return frames, orientations
+
+
+def print_orientations(walks, orientations, sequence):
+    """The tracker's orientation follows the motion and is 0 where the person is nearly still."""
+    pairs = [(turns[f], w[f][2]) for w, turns in zip(walks, orientations) for f in w]
+    still = [v for o, v in pairs if o == 0.0]
+    turned = [abs((o + 180.0) % 360.0 - 180.0) for o, _ in pairs if o != 0.0]
+    print(f"sequence {sequence} orientations: {100 * len(still) / len(pairs):.0f}% 0 (median"
+          f" {statistics.median(still):.2f} m/s); of the others"
+          f" {100 * sum(a <= 45 for a in turned) / len(turned):.0f}% within 45 degrees of facing"
+          f" the sensor, {100 * sum(a >= 135 for a in turned) / len(turned):.0f}% facing away")
 
 
 def quartiles(values):
@@ -117,11 +132,14 @@ def main():
                            "models", "jacket-not-a-model.yaml")
     path = sys.argv[1] if len(sys.argv) > 1 else default
     try:
-        frames = read_frames(path)
+        frames, orientations = read_frames(path)
     except (OSError, KeyError, ValueError, AttributeError) as e:
         sys.exit(f"{path}: not the authors' per-frame results ({e})")
     def walks_of(sequence):
         return [w for (_, s), w in frames.items() if s == sequence]
+
+    def orientations_of(sequence):
+        return [orientations[key] for key in frames if key[1] == sequence]
 
     for sequence in (1, 4):
         if len(walks_of(sequence)) >= 2:
@@ -134,6 +152,9 @@ def main():
         print_bands(walks, sequence)
         if sequence == 2:
             print_path(walks)
+    for sequence in (2, 3, 4):
+        if len(walks_of(sequence)) >= 2:
+            print_orientations(walks_of(sequence), orientations_of(sequence), sequence)
 
 
 if __name__ == "__main__":

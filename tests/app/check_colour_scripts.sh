@@ -65,5 +65,9 @@ done
   echo "expected men - women by height in 10 bands"
   exit 1
 }
+grep -qF "Y' at 1.4-1.6 m by orientation" <<<"$out" || {
+  echo "no head band by orientation"
+  exit 1
+}
 refused_with_one_line "$by_sequence" "$bad/not.h5: not an HDF5 file" "$bad/not.h5"
 refused_with_one_line "$by_sequence" "$bad/absent.h5: no such file" "$bad/absent.h5"

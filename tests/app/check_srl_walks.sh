@@ -24,7 +24,8 @@ for expected in "sequence 2: 137 recordings, last frame median 370" \
   "first 9 frames: 56% slower than 0.3 m/s" \
   "sequence 3: 136 recordings, last frame median 290" \
   "sequence 4: 121 recordings, last frame median 200" \
-  "sequence 4 distances (m), 10th/25th/50th/75th/90th percentile: 0.21 / 0.36 / 0.82 / 1.85 / 2.41"; do
+  "sequence 4 distances (m), 10th/25th/50th/75th/90th percentile: 0.21 / 0.36 / 0.82 / 1.85 / 2.41" \
+  "sequence 4 orientations: 52% 0 (median 0.17 m/s); of the others 31% within 45 degrees of facing the sensor, 60% facing away"; do
   grep -qF -- "$expected" <<<"$out" || {
     echo "missing: $expected"
     exit 1
