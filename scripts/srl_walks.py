@@ -56,9 +56,10 @@ def read_frames(path):
     return frames, orientations
 
 
-def print_orientations(walks, orientations, sequence):
+def print_orientations(frames, orientations, sequence):
     """The tracker's orientation follows the motion and is 0 where the person is nearly still."""
-    pairs = [(turns[f], w[f][2]) for w, turns in zip(walks, orientations) for f in w]
+    pairs = [(orientations[key][f], speed) for key, walk in frames.items() if key[1] == sequence
+             for f, (_, _, speed) in walk.items()]
     still = [v for o, v in pairs if o == 0.0]
     turned = [abs((o + 180.0) % 360.0 - 180.0) for o, _ in pairs if o != 0.0]
     print(f"sequence {sequence} orientations: {100 * len(still) / len(pairs):.0f}% 0 (median"
@@ -138,9 +139,6 @@ def main():
     def walks_of(sequence):
         return [w for (_, s), w in frames.items() if s == sequence]
 
-    def orientations_of(sequence):
-        return [orientations[key] for key in frames if key[1] == sequence]
-
     for sequence in (1, 4):
         if len(walks_of(sequence)) >= 2:
             print_lengths(walks_of(sequence), sequence)
@@ -154,7 +152,7 @@ def main():
             print_path(walks)
     for sequence in (2, 3, 4):
         if len(walks_of(sequence)) >= 2:
-            print_orientations(walks_of(sequence), orientations_of(sequence), sequence)
+            print_orientations(frames, orientations, sequence)
 
 
 if __name__ == "__main__":
