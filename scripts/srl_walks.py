@@ -12,8 +12,11 @@ Prints the recordings' lengths and distances of sequences 1 and 4; for sequences
 lengths and, per distance band, the share of frames, their median speed and the share slower
 than 0.3 m/s, and the median speed by 0.25 m beyond 3 m; then sequence 2's path: at each turn,
 over the persons, the median position and its interquartile range (the turn's frame per person:
-the extreme named, within the stretch of the recording given as shares of its length); last,
-how the tracker's orientations of sequences 2-4 are spread.
+the extreme named, within the stretch of the recording given as shares of its length); how the
+tracker's orientations of sequences 2-4 are spread; for sensors placed behind the positions'
+origin along x, the share of the frames of sequences 2-4 outside a Kinect v2's view or nearer than
+it measures, and the nearest placement where both are below 1% (docs/accuracy.md, The origin of
+the authors' positions); last, from that sensor, how sequence 4's close-ups go (their legs).
 """
 import csv
 import math
@@ -22,6 +25,8 @@ import statistics
 import sys
 from collections import defaultdict
 
+KINECT2_HALF_FOV = 35.3  # degrees: 70.6 horizontally
+KINECT2_NEAREST = 0.5  # m
 BANDS = [(0.0, 0.8), (0.8, 1.2), (1.2, 1.6), (1.6, 3.5), (3.5, math.inf)]
 # name, stretch of the recording, what is extreme at the turn (smallest key wins)
 TURNS = [
@@ -128,6 +133,54 @@ def print_path(walks):
               f" {len(xs)} persons")
 
 
+def outside_share(frames, offset):
+    """Of the frames of sequences 2-4 with the sensor `offset` metres behind the origin, the
+    shares outside the view and nearer than the sensor measures."""
+    points = [(x + offset, y) for (_, s), w in frames.items() if s > 1 for x, y, _ in w.values()]
+    out = sum(abs(math.degrees(math.atan2(y, x))) > KINECT2_HALF_FOV for x, y in points)
+    near = sum(math.hypot(x, y) < KINECT2_NEAREST for x, y in points)
+    return out / len(points), near / len(points)
+
+
+def print_origin(frames):
+    for i in range(7):
+        out, near = outside_share(frames, 0.1 * i)
+        print(f"sensor {0.1 * i:.1f} m behind the origin: {100 * out:4.1f}% of the frames of"
+              f" sequences 2-4 outside its view, {100 * near:4.1f}% nearer than"
+              f" {KINECT2_NEAREST} m")
+    offset = next(0.025 * i for i in range(40) if max(outside_share(frames, 0.025 * i)) < 0.01)
+    print(f"both below 1% from {offset:.3f} m behind the origin")
+    return offset
+
+
+def print_close_up_legs(frames, offset):
+    """Per sequence-4 recording seen from its start, at 15 Hz: the first frame nearer than 1.0 m
+    to the sensor, the last such before stepping out beyond 1.3 m, the farthest frame before
+    coming back nearer than 1.0 m, and that frame; medians over the recordings."""
+    starts, legs = [], []
+    for (_, s), w in frames.items():
+        if s != 4 or min(w) > 10:
+            continue
+        d = {f: math.hypot(x + offset, y) for f, (x, y, _) in w.items()}
+        order = sorted(d)
+        starts.append(d[order[0]])
+        arrive = next((f for f in order if d[f] < 1.0), None)
+        leave = next((f for f in order if arrive is not None and f > arrive and d[f] > 1.3), None)
+        back = next((f for f in order if leave is not None and f > leave and d[f] < 1.0), None)
+        if back is None or len(w) < 60:
+            continue
+        last_near = max(f for f in order if f < leave and d[f] < 1.0)
+        farthest = max((f for f in order if leave <= f <= back), key=lambda f: d[f])
+        legs.append((arrive, last_near, farthest, back, d[farthest]))
+    m, lo, hi = quartiles(starts)
+    print(f"sequence 4 from the sensor: {len(starts)} recordings seen from their start at"
+          f" {m:.2f} m (quartiles {lo:.2f}-{hi:.2f})")
+    columns = [statistics.median(leg[i] for leg in legs) for i in range(5)]
+    print(f"  {len(legs)} recordings seen stepping out and back: median frame of arriving nearer"
+          f" than 1.0 m {columns[0]:.0f}, leaving {columns[1]:.0f}, farthest {columns[2]:.0f} at"
+          f" {columns[4]:.2f} m, back {columns[3]:.0f}")
+
+
 def main():
     default = os.path.join(os.path.dirname(__file__), "..", "..", "shared", "realdata", "srl",
                            "models", "jacket-not-a-model.yaml")
@@ -153,6 +206,9 @@ def main():
     for sequence in (2, 3, 4):
         if len(walks_of(sequence)) >= 2:
             print_orientations(frames, orientations, sequence)
+    offset = print_origin(frames)
+    if len(walks_of(4)) >= 2:
+        print_close_up_legs(frames, offset)
 
 
 if __name__ == "__main__":

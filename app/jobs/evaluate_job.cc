@@ -127,6 +127,8 @@ void DescribeEvaluateOptions(EvaluateOptions& o, JobOptions& out) {
   out.Text("--name", o.name, "experiment name (default evaluate-<UTC time>)");
   out.Integer("--seed", o.protocol.seed, "seed of the splits and balancing");
   out.Integer("--frame-step", o.protocol.frame_step, "keep every N-th frame of sequences 2-4");
+  out.Number("--far-distance", o.protocol.far_distance,
+             "metres: Fig. 4's far subset keeps frames farther than this (the paper's 0.8)");
   out.Path("--splits", o.splits,
            "folder of official SRL split lists (train.txt with val.txt, or <name>_train.txt with "
            "<name>_test.txt): each pair is one round, in place of --rounds and --frame-step");
@@ -225,6 +227,7 @@ void EvaluateOptions::Check() const {
   if (!splits.empty() &&
       (protocol.rounds != defaults.rounds || protocol.frame_step != defaults.frame_step))
     throw InputError("--splits", "replaces --rounds and --frame-step; give one or the other");
+  if (!(protocol.far_distance >= 0.0)) throw InputError("--far-distance", "must be 0 or more");
   protocol.Check();
   learner.Check();
   data.box.Check();

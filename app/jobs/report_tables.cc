@@ -107,6 +107,20 @@ json Fig3Json(const Experiment& e) {
   return {{"subset", "seq1"}, {"subset_name", "(1)"}, {"columns", columns}, {"rows", rows}};
 }
 
+namespace {
+
+// The far column names its threshold, which `--far-distance` moves (docs/evaluation.md, The far
+// subset's distance).
+std::string Fig4SubsetName(const Experiment& e, Subset s) {
+  const auto far = e.results.find("far_distance");
+  if (s != Subset::kFar || far == e.results.end() || !far->is_number()) return SubsetName(s);
+  char name[32];
+  std::snprintf(name, sizeof name, "d>%gm", far->get<double>());
+  return name;
+}
+
+}  // namespace
+
 json Fig4Json(const Experiment& e) {
   struct Method {
     const char* prefix;
@@ -115,7 +129,8 @@ json Fig4Json(const Experiment& e) {
   static const Method kMethods[] = {
       {"hog/", "HOG"}, {"ours/baseline/", "[1]"}, {"ours/ycbcr/", "Ours"}};
   json subsets = json::array();
-  for (Subset s : kFig4Subsets) subsets.push_back({{"key", SubsetKey(s)}, {"name", SubsetName(s)}});
+  for (Subset s : kFig4Subsets)
+    subsets.push_back({{"key", SubsetKey(s)}, {"name", Fig4SubsetName(e, s)}});
   json methods = json::array();
   for (const Method& m : kMethods) methods.push_back({{"prefix", m.prefix}, {"label", m.label}});
   json tables = json::array();

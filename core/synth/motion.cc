@@ -22,6 +22,11 @@ using V2 = Eigen::Vector2d;
 
 double FacingSensor(const V2& p) { return std::atan2(-p.y(), -p.x()); }
 
+// The SRL authors' positions and distances (the real figures the plans follow) in the sensor's
+// floor frame and back: their origin lies kSrlOriginAhead ahead of the sensor.
+V2 FromAuthorsFrame(const V2& p) { return p + V2(kSrlOriginAhead, 0.0); }
+double AuthorsDistance(const V2& p) { return (p - V2(kSrlOriginAhead, 0.0)).norm(); }
+
 // Gait phase per metre: one cycle is two steps of 0.7 m at 1.75 m stature.
 double PhasePerMetre(const SequenceTiming& t) {
   return kPi / (0.7 * std::clamp(t.stature, 0.5, 2.4) / 1.75);
@@ -30,7 +35,8 @@ double PhasePerMetre(const SequenceTiming& t) {
 // The SRL authors' walkers slow down near the sensor: the median speed of their per-frame
 // velocities in sequences 2 and 3 is 0.47 m/s nearer than 0.8 m, 0.78-0.80 m/s at 0.8-1.2 m and
 // 0.95-1.04 m/s from 1.2 to 3.5 m (docs/accuracy.md, Walking speeds). As a share of the walker's
-// speed: 0.46 at 0.65 m and nearer, 0.78 at 1.0 m, all of it from 1.4 m on, linear between.
+// speed: 0.46 at 0.65 m and nearer, 0.78 at 1.0 m, all of it from 1.4 m on, linear between;
+// distances in the authors' frame (AuthorsDistance), as those figures.
 double NearSensorSpeedShare(double distance) {
   constexpr std::pair<double, double> kShares[] = {{0.65, 0.46}, {1.0, 0.78}, {1.4, 1.0}};
   if (distance <= kShares[0].first) return kShares[0].second;
@@ -46,7 +52,7 @@ double NearSensorSpeedShare(double distance) {
 // along the back: median 0.90 m/s at 3.25-3.5 m, 0.71 m/s at 3.5-3.75 m and 0.64 m/s beyond,
 // against 1.0-1.1 m/s from 1.5 to 3.0 m (docs/accuracy.md, The walking pattern of sequence 2);
 // sequence 3's do not. As a share of the walker's speed: all of it to 3.0 m, 0.68 from 3.6 m on,
-// linear between.
+// linear between (the authors' frame).
 double FarEndSpeedShare(double distance) {
   return 1.0 - 0.32 * std::clamp((distance - 3.0) / 0.6, 0.0, 1.0);
 }
@@ -73,7 +79,7 @@ struct Walker {
       const double err = WrapAngle(want - pose.heading_rad);
       pose.heading_rad += std::clamp(err, -2.5 * dt, 2.5 * dt);
       const double align = face_sensor ? 1.0 : std::cos(std::min(std::abs(err), Deg(89.0)));
-      const double d = pose.position.norm();
+      const double d = AuthorsDistance(pose.position);
       const double near = (slow_near_sensor ? NearSensorSpeedShare(d) : 1.0) *
                           (slow_at_far_end ? FarEndSpeedShare(d) : 1.0);
       const double curve = turn_walking ? std::max(align * align, 0.3)
@@ -92,12 +98,15 @@ struct Walker {
   void Idle(double dt) { pose.stride = std::max(0.0, pose.stride - 4.0 * dt); }
 };
 
+// Standing "at around 2.5m distance" (the first seed paper, Sec. IV): the SRL authors' positions
+// of sequence 1 lie 2.04-2.63 m from their origin (10th-90th percentile; docs/accuracy.md, All
+// four sequences).
 std::vector<BodyPose> Sequence1(const SequenceTiming& t, const FloorView& fv, Rng& rng) {
-  V2 p(2.5, 0.0);
+  V2 p = FromAuthorsFrame(V2(2.36, 0.0));
   for (int i = 0; i < 100; ++i) {
-    const double d = rng.Uniform(2.3, 2.7);
+    const double d = rng.Uniform(2.04, 2.63);
     const double b = rng.Uniform(-0.06, 0.06);
-    p = d * Dir(b);
+    p = FromAuthorsFrame(d * Dir(b));
     if (fv.Free(p, 0.4) && fv.InView(p, 0.4)) break;
   }
   const int step = rng.Index(8);
@@ -116,8 +125,8 @@ std::vector<BodyPose> Sequence1(const SequenceTiming& t, const FloorView& fv, Rn
 
 // The path every SRL subject walked in sequence 2, recovered from the SRL authors' per-frame
 // positions (docs/accuracy.md, The walking pattern of sequence 2): the median position at each
-// turn over the 137 persons, x along the sensor's axis and y to its left, with the spread over
-// persons (standard deviations from the interquartile ranges).
+// turn over the 137 persons in the authors' frame, x along the sensor's axis and y to its left,
+// with the spread over persons (standard deviations from the interquartile ranges).
 struct PathTurn {
   double x, y, sd_x, sd_y;
 };
@@ -140,7 +149,7 @@ constexpr PathTurn kSequence2Path[] = {
 V2 PlaceTurn(const PathTurn& turn, const FloorView& fv, Rng& rng, double dmin, double dmax,
              double margin) {
   const double y = rng.Normal(turn.y, turn.sd_y);
-  const V2 drawn(rng.Normal(turn.x, turn.sd_x), y);
+  const V2 drawn = FromAuthorsFrame(V2(rng.Normal(turn.x, turn.sd_x), y));
   const double d = std::clamp(drawn.norm(), dmin, dmax), b = std::atan2(drawn.y(), drawn.x());
   for (double share = 1.0; share > 0.0; share -= 0.05) {
     const V2 p = d * Dir(b * share);
@@ -154,10 +163,11 @@ V2 PlaceTurn(const PathTurn& turn, const FloorView& fv, Rng& rng, double dmin, d
 // across the back, diagonally to the middle left and across to the right, each turn placed per
 // person as the real ones spread; the real recordings take about 25 s for it. Waypoints lie
 // from 0.6 m (the sensor's 0.5 m range plus the body's half depth, head and feet cut off there)
-// to 4.0 m, their centre 0.2 m inside the view.
+// to 4.5 m (the paper's "sensor range between 0.5m and 4.5m"), their centre 0.2 m inside the
+// view.
 std::vector<BodyPose> Sequence2(const SequenceTiming& t, const FloorView& fv, Rng& rng) {
   const double dmin = 0.6;
-  const double dmax = 4.0;
+  const double dmax = 4.5;
   const double margin = 0.2;
   std::vector<V2> path;
   for (const PathTurn& turn : kSequence2Path) {
@@ -211,7 +221,7 @@ std::vector<BodyPose> Sequence2(const SequenceTiming& t, const FloorView& fv, Rn
 
 // A loop that "covers almost the entire view frustum" (the first seed paper, Sec. IV). The SRL
 // authors' per-frame positions of this sequence (docs/accuracy.md, Walking distances) take each
-// person from 0.53-0.84 m to 3.49-3.98 m from the sensor (5th-95th percentiles over persons),
+// person from 0.53-0.84 m to 3.49-3.98 m from their origin (5th-95th percentiles over persons),
 // while the loop's sides stay near the edges of the view: a circle through both ends would leave
 // the view by 10 degrees on each side, so the loop is an ellipse along the line of sight whose
 // sides touch the view's edges, a person's centre 0.1 m inside them.
@@ -219,18 +229,22 @@ std::vector<BodyPose> Sequence3(const SequenceTiming& t, const FloorView& fv, Rn
   const double half_fov = std::min(fv.LeftBearing(), -fv.RightBearing());
   double centre = 2.2, along = 1.5, across = 1.0;
   const auto at = [&](double a) { return V2(centre + along * std::cos(a), across * std::sin(a)); };
-  for (int attempt = 0; attempt < 100; ++attempt) {
-    const double near = rng.Uniform(0.53, 0.84), far = rng.Uniform(3.49, 3.98);
-    centre = 0.5 * (near + far);
-    along = 0.5 * (far - near);
-    // The tangents from the sensor touch the ellipse sqrt(centre^2 - along^2) away.
-    const double touch = std::sqrt(centre * centre - along * along);
-    across = std::tan(half_fov - std::atan2(0.1, touch)) * touch;
-    bool ok = true;
-    for (int i = 0; i < 72 && ok; ++i) {
-      ok = fv.Free(at(i * kPi / 36.0), 0.35) && fv.InView(at(i * kPi / 36.0), 0.05);
+  // A prop at the view's edge narrows the loop, as it would a real walker's.
+  bool ok = false;
+  for (double share = 1.0; share > 0.65 && !ok; share -= 0.1) {
+    for (int attempt = 0; attempt < 100 && !ok; ++attempt) {
+      const double near = kSrlOriginAhead + rng.Uniform(0.53, 0.84);
+      const double far = kSrlOriginAhead + rng.Uniform(3.49, 3.98);
+      centre = 0.5 * (near + far);
+      along = 0.5 * (far - near);
+      // The tangents from the sensor touch the ellipse sqrt(centre^2 - along^2) away.
+      const double touch = std::sqrt(centre * centre - along * along);
+      across = share * std::tan(half_fov - std::atan2(0.1, touch)) * touch;
+      ok = true;
+      for (int i = 0; i < 72 && ok; ++i) {
+        ok = fv.Free(at(i * kPi / 36.0), 0.35) && fv.InView(at(i * kPi / 36.0), 0.05);
+      }
     }
-    if (ok) break;
   }
   const double speed = rng.Uniform(0.9, 1.2);
   const double direction = rng.Bernoulli(0.5) ? 1.0 : -1.0;
@@ -242,7 +256,7 @@ std::vector<BodyPose> Sequence3(const SequenceTiming& t, const FloorView& fv, Rn
     BodyPose pose;
     pose.position = at(angle);
     pose.heading_rad = std::atan2(tangent.y(), tangent.x());
-    pose.stride = NearSensorSpeedShare(pose.position.norm());  // shorter steps when slower
+    pose.stride = NearSensorSpeedShare(AuthorsDistance(pose.position));  // shorter when slower
     pose.gait_phase = phase;
     poses.push_back(pose);
     // Small steps of the angle by the local arc length, at the walking speed slowed near the
@@ -250,7 +264,7 @@ std::vector<BodyPose> Sequence3(const SequenceTiming& t, const FloorView& fv, Rn
     double walked = 0.0;
     for (double time = 0.0; time < t.interval_s - 1e-12; time += kDt) {
       const double dt = std::min(kDt, t.interval_s - time);
-      const double step = dt * speed * NearSensorSpeedShare(at(angle).norm());
+      const double step = dt * speed * NearSensorSpeedShare(AuthorsDistance(at(angle)));
       const double rate = std::hypot(along * std::sin(angle), across * std::cos(angle));
       angle += direction * step / std::max(rate, 1e-6);
       walked += step;
@@ -260,49 +274,103 @@ std::vector<BodyPose> Sequence3(const SequenceTiming& t, const FloorView& fv, Rn
   return poses;
 }
 
-// Close-up interaction: small steps back, forth and sideways while facing the sensor, pausing to
-// reach towards it.
-std::vector<BodyPose> Sequence4(const SequenceTiming& t, const FloorView& fv, Rng& rng) {
-  const double dmin = 0.6, dmax = 1.4, margin = 0.12;
-  Walker w;
-  w.face_sensor = true;
-  w.speed = rng.Uniform(0.35, 0.6);
-  w.phase_per_metre = PhasePerMetre(t);
-  w.pose.position = fv.Draw(rng, dmin, dmax, margin, V2(1.0, 0.0));
-  w.pose.heading_rad = FacingSensor(w.pose.position);
-  V2 target = w.pose.position;
+// At arm's length from the sensor: small steps back, forth and sideways while facing it, pausing
+// to reach towards it. The SRL authors' close-up frames lie 0.53 m (5th percentile) to about
+// 1.0 m from the sensor, 71% of those nearer than 0.8 m nearly still (docs/accuracy.md, Sequence
+// 4's walk).
+struct CloseUp {
+  static constexpr double kNear = 0.55, kReach = 1.0, kMargin = 0.12;
+  double speed = 0.45;
+  bool right_handed = true;
+  V2 target = V2::Zero();
   double pause = 0.0;
-  const bool right = rng.Bernoulli(0.8);
-  std::vector<BodyPose> poses;
-  double next_frame = 0.0;
-  for (double time = 0.0; static_cast<int>(poses.size()) < t.frames; time += kDt) {
-    while (static_cast<int>(poses.size()) < t.frames && next_frame <= time + 1e-9) {
-      BodyPose p = w.pose;
-      p.stride = std::min(p.stride, 0.45);
-      poses.push_back(p);
-      next_frame += t.interval_s;
-    }
+
+  // One time step of the walker `w`; `time` drives the heading's sway.
+  void Step(Walker& w, const FloorView& fv, Rng& rng, double time) {
+    w.face_sensor = true;
+    w.turn_walking = false;
+    w.speed = speed;
     if (pause > 0.0) {
       pause -= kDt;
       w.Idle(kDt);
       if (pause <= 0.0) w.pose.gesture = Gesture::kNone;
-      continue;
-    }
-    if (w.StepTowards(target, kDt)) {
+    } else if (w.StepTowards(target, kDt)) {
       pause = rng.Uniform(0.3, 1.5);
       if (rng.Bernoulli(0.4)) {
         w.pose.gesture = Gesture::kPoint;
-        w.pose.gesture_right = right;
+        w.pose.gesture_right = right_handed;
         pause += 1.0;
       }
-      const V2 c = fv.Draw(rng, dmin, dmax, margin, w.pose.position);
+      const V2 c = fv.Draw(rng, kNear, kReach, kMargin, w.pose.position);
       // Steps, not walks: at most 0.6 m at a time.
       const V2 step = c - w.pose.position;
       target = w.pose.position + step * std::min(1.0, 0.6 / std::max(step.norm(), 1e-6));
-      if (!fv.Usable(target, dmin, dmax, margin)) target = w.pose.position;
+      if (!fv.Usable(target, kNear, kReach, kMargin)) target = w.pose.position;
     }
-    // A stand-in for a heading jitter: people do not face the sensor exactly.
-    w.pose.heading_rad = FacingSensor(w.pose.position) + Deg(8.0) * std::sin(0.7 * time);
+    // People do not face the sensor exactly: a sway of 8 degrees, turned to at walking pace.
+    const double want = FacingSensor(w.pose.position) + Deg(8.0) * std::sin(0.7 * time);
+    const double err = WrapAngle(want - w.pose.heading_rad);
+    w.pose.heading_rad += std::clamp(err, -2.5 * kDt, 2.5 * kDt);
+  }
+};
+
+// Close-up interaction (the first seed paper, Sec. IV: the subject "steps back, forth and
+// sideways in front of the sensor as if he/she is physically interacting with the robot's touch
+// screen or manipulator"), in the order the SRL authors' per-frame positions show it
+// (docs/accuracy.md, Sequence 4's walk): walk in from 2.3-3.3 m, interact, turn round and walk out
+// to 1.9-3.6 m, turn and walk in again, interact until the recording ends.
+std::vector<BodyPose> Sequence4(const SequenceTiming& t, const FloorView& fv, Rng& rng) {
+  enum class Leg { kIn, kClose, kOut, kFar, kBack, kCloseToEnd };
+  Walker w;
+  w.phase_per_metre = PhasePerMetre(t);
+  w.slow_near_sensor = true;
+  const double walk_speed = rng.Uniform(0.8, 1.1);
+  CloseUp close;
+  close.speed = rng.Uniform(0.35, 0.6);
+  close.right_handed = rng.Bernoulli(0.8);
+  w.pose.position = fv.Draw(rng, 2.3, 3.3, 0.2, FromAuthorsFrame(V2(2.45, 0.0)));
+  w.pose.heading_rad = FacingSensor(w.pose.position) + Deg(rng.Uniform(-20.0, 20.0));
+  w.pose.gait_phase = rng.Uniform(0.0, 2.0 * kPi);
+  close.target = fv.Draw(rng, CloseUp::kNear, CloseUp::kReach, CloseUp::kMargin, V2(0.8, 0.0));
+  // The real first visits last 0.8-4.0 s, half of them less than 1.7 s, the turn to leave (about
+  // a second here) included.
+  double first_visit = std::exp(rng.Uniform(std::log(0.3), std::log(3.0)));
+  const V2 away = fv.Draw(rng, 1.9, 3.6, 0.2, w.pose.position);
+  double far_pause = rng.Uniform(0.0, 0.6);
+  Leg leg = Leg::kIn;
+  std::vector<BodyPose> poses;
+  double next_frame = 0.0;
+  for (double time = 0.0; static_cast<int>(poses.size()) < t.frames; time += kDt) {
+    const bool closing = leg == Leg::kClose || leg == Leg::kCloseToEnd;
+    while (static_cast<int>(poses.size()) < t.frames && next_frame <= time + 1e-9) {
+      BodyPose p = w.pose;
+      if (closing) p.stride = std::min(p.stride, 0.45);
+      poses.push_back(p);
+      next_frame += t.interval_s;
+    }
+    if (closing) {
+      close.Step(w, fv, rng, time);
+      first_visit -= kDt;
+      if (leg == Leg::kClose && first_visit <= 0.0) {
+        leg = Leg::kOut;  // leaving ends a pause or a gesture
+        close.pause = 0.0;
+        w.pose.gesture = Gesture::kNone;
+      }
+      continue;
+    }
+    if (leg == Leg::kFar) {
+      far_pause -= kDt;
+      w.Idle(kDt);
+      if (far_pause <= 0.0) leg = Leg::kBack;
+      continue;
+    }
+    // Walking in or out: turning while walking, as at sequence 2's turns.
+    w.face_sensor = false;
+    w.turn_walking = true;
+    w.speed = walk_speed;
+    if (w.StepTowards(leg == Leg::kOut ? away : close.target, kDt)) {
+      leg = leg == Leg::kIn ? Leg::kClose : leg == Leg::kOut ? Leg::kFar : Leg::kCloseToEnd;
+    }
   }
   return poses;
 }

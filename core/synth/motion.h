@@ -24,12 +24,18 @@ struct View {
   CameraToWorld camera_to_world = CameraToWorld::Identity();
 };
 
+// The SRL authors' per-frame positions, which the plans below follow, have their origin this far
+// ahead of the sensor along its axis: nearer, a tenth of their walks' frames would lie outside
+// the Kinect v2's field of view and a third of their close-ups nearer than it measures
+// (docs/accuracy.md, The origin of the authors' positions).
+inline constexpr double kSrlOriginAhead = 0.4;  // m
+
 // One person's poses in the SRL sequences (the first seed paper, Sec. IV):
 //   1: standing about 2.5 m away, turning clockwise in 45 degree steps (one frame per step);
 //   2: a complex walking pattern (straight stretches, turns, stops) across the view;
 //   3: walking a loop that covers most of the view frustum, from near the sensor to far;
-//   4: close-up interaction at 0.5-1.5 m, stepping back, forth and sideways, reaching towards the
-//      sensor, body cut off at the image border.
+//   4: close-up interaction: walking in, stepping back, forth and sideways at arm's length,
+//      reaching towards the sensor, body cut off at the image border, walking out and in again.
 // Walking poses carry a gait phase advancing with the distance walked and arm swing.
 std::vector<BodyPose> PlanSrlSequence(int sequence, const SequenceTiming& timing, const View& view,
                                       const Room& room, Rng& rng);

@@ -118,6 +118,12 @@ TEST(JobOptions, RefusalsNameTheOption) {
             "--box: '1,2' is not W,D,H in metres (e.g. 0.6,0.6,1.8)");
   EXPECT_EQ(Refusal(evaluate, "--grid", "all"), "--grid: 'all' is not one of demo, paper");
   EXPECT_EQ(Refusal(evaluate, "--seed", "-1"), "--seed: must be 0 or more");
+  EXPECT_EQ(Refusal(evaluate, "--far-distance", "far"), "--far-distance: 'far' is not a number");
+  evaluate.Find("--far-distance").assign("-0.5");
+  EXPECT_THROW(v.Check(), InputError);
+  evaluate.Find("--far-distance").assign("1.2");
+  EXPECT_EQ(v.protocol.far_distance, 1.2);
+  EXPECT_NO_THROW(v.Check());
   EXPECT_THROW(evaluate.Find("--nope"), std::out_of_range);
   ImportOptions i;
   JobOptions import;

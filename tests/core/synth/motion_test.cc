@@ -36,6 +36,11 @@ Room TestRoom(uint64_t seed, bool home = false, int distractors = 2) {
 }
 
 double Bearing(const Eigen::Vector2d& p) { return std::atan2(p.y(), p.x()); }
+// Where the SRL authors' positions, which the plans follow, would put a sensor-frame point.
+Eigen::Vector2d InAuthorsFrame(const Eigen::Vector2d& p) {
+  return p - Eigen::Vector2d(kSrlOriginAhead, 0.0);
+}
+double AuthorsDistance(const Eigen::Vector2d& p) { return InAuthorsFrame(p).norm(); }
 double Wrap(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
 
 void ExpectInViewAndRoom(const std::vector<BodyPose>& poses, const Room& room) {
@@ -47,6 +52,8 @@ void ExpectInViewAndRoom(const std::vector<BodyPose>& poses, const Room& room) {
   }
 }
 
+// At the real distances: 2.04-2.63 m from the authors' origin (docs/accuracy.md, All four
+// sequences).
 TEST(Motion, Sequence1TurnsClockwiseIn45DegreeStepsAt2_5m) {
   for (uint64_t seed = 1; seed <= 5; ++seed) {
     Rng rng(seed);
@@ -54,9 +61,9 @@ TEST(Motion, Sequence1TurnsClockwiseIn45DegreeStepsAt2_5m) {
     const auto poses = PlanSrlSequence(1, SequenceTiming{}, LevelView(1.2), room, rng);
     ASSERT_EQ(poses.size(), 8u);
     for (size_t k = 0; k < poses.size(); ++k) {
-      const double d = poses[k].position.norm();
-      EXPECT_GE(d, 2.28);
-      EXPECT_LE(d, 2.72);
+      const double d = AuthorsDistance(poses[k].position);
+      EXPECT_GE(d, 2.02);
+      EXPECT_LE(d, 2.65);
       EXPECT_LT(std::abs(Bearing(poses[k].position)), 0.1);
       EXPECT_EQ(poses[k].stride, 0.0);
       if (k == 0) continue;
@@ -66,18 +73,19 @@ TEST(Motion, Sequence1TurnsClockwiseIn45DegreeStepsAt2_5m) {
   }
 }
 
-// From 0.53-0.84 m to 3.49-3.98 m, as the SRL authors' positions of sequence 3 (docs/accuracy.md,
-// Walking distances), at a constant speed, heading along the path, the sides at the view's edges.
+// From 0.53-0.84 m to 3.49-3.98 m from the authors' origin, as their positions of sequence 3
+// (docs/accuracy.md, Walking distances), at a constant speed, heading along the path, the sides at
+// the view's edges (in a room without props, which narrow it).
 TEST(Motion, Sequence3WalksALoopFromNearToFar) {
   for (uint64_t seed = 1; seed <= 5; ++seed) {
     Rng rng(seed);
     SequenceTiming t{300, 1.0 / 15.0};
-    const auto poses = PlanSrlSequence(3, t, LevelView(1.2), TestRoom(seed), rng);
+    const auto poses = PlanSrlSequence(3, t, LevelView(1.2), TestRoom(seed, false, 0), rng);
     ASSERT_EQ(poses.size(), 300u);
     double nearest = 10.0, farthest = 0.0, widest = 0.0;
     std::vector<double> speeds, near_speeds;
     for (size_t k = 0; k < poses.size(); ++k) {
-      const double d = poses[k].position.norm();
+      const double d = AuthorsDistance(poses[k].position);
       nearest = std::min(nearest, d);
       farthest = std::max(farthest, d);
       widest = std::max(widest, std::abs(Bearing(poses[k].position)));
@@ -85,7 +93,7 @@ TEST(Motion, Sequence3WalksALoopFromNearToFar) {
       EXPECT_EQ(poses[k].stride == 1.0, d >= 1.4);
       if (k == 0) continue;
       const Eigen::Vector2d step = poses[k].position - poses[k - 1].position;
-      const double before = poses[k - 1].position.norm();
+      const double before = AuthorsDistance(poses[k - 1].position);
       if (d > 1.45 && before > 1.45) speeds.push_back(step.norm() / t.interval_s);
       if (d < 0.8 && before < 0.8) near_speeds.push_back(step.norm() / t.interval_s);
       const Eigen::Vector2d heading(std::cos(poses[k].heading_rad), std::sin(poses[k].heading_rad));
@@ -109,22 +117,42 @@ TEST(Motion, Sequence3WalksALoopFromNearToFar) {
   }
 }
 
-TEST(Motion, Sequence4StaysClose) {
-  for (uint64_t seed = 1; seed <= 5; ++seed) {
+// As the SRL authors' close-ups (docs/accuracy.md, Sequence 4's walk): in from 2.3-3.3 m, at arm's
+// length (0.55-1.0 m), out once to beyond 1.7 m with the back to the sensor, and in again; most
+// recordings end at arm's length facing the sensor. 43% of the real frames lie nearer than 1.0 m.
+TEST(Motion, Sequence4WalksInInteractsStepsOutAndComesBack) {
+  int frames = 0, close = 0, end_facing = 0;
+  for (uint64_t seed = 1; seed <= 6; ++seed) {
     Rng rng(seed);
     SequenceTiming t{200, 1.0 / 15.0};
     const auto poses = PlanSrlSequence(4, t, LevelView(1.0), TestRoom(seed), rng);
     ASSERT_EQ(poses.size(), 200u);
-    double moved = 0.0;
-    for (size_t k = 0; k < poses.size(); ++k) {
-      EXPECT_GE(poses[k].position.norm(), 0.5);
-      EXPECT_LE(poses[k].position.norm(), 1.5);
-      const double facing = std::atan2(-poses[k].position.y(), -poses[k].position.x());
-      EXPECT_LT(std::abs(Wrap(poses[k].heading_rad - facing)), 0.3);
-      if (k > 0) moved += (poses[k].position - poses[k - 1].position).norm();
+    SCOPED_TRACE(testing::Message() << "seed " << seed);
+    EXPECT_GE(poses[0].position.norm(), 2.25);
+    EXPECT_LE(poses[0].position.norm(), 3.35);
+    EXPECT_LT(poses.back().position.norm(), 1.1);
+    int outings = 0, back_turned = 0;
+    bool was_near = false;
+    for (const BodyPose& pose : poses) {
+      const double d = pose.position.norm();
+      EXPECT_GE(d, 0.5);
+      const double facing = std::atan2(-pose.position.y(), -pose.position.x());
+      const double off = std::abs(Wrap(pose.heading_rad - facing));
+      if (d < 1.05) was_near = true;
+      if (d > 1.7 && was_near) ++outings, was_near = false;
+      back_turned += d > 1.2 && off > 2.6;
+      close += d < 1.0;
+      ++frames;
     }
-    EXPECT_GT(moved, 1.0) << seed;
+    EXPECT_EQ(outings, 1);
+    EXPECT_GT(back_turned, 5);
+    const BodyPose& last = poses.back();
+    const double facing = std::atan2(-last.position.y(), -last.position.x());
+    end_facing += last.position.norm() < 1.05 && std::abs(Wrap(last.heading_rad - facing)) < 0.3;
   }
+  EXPECT_GE(end_facing, 4);
+  EXPECT_GT(close, 0.3 * frames);
+  EXPECT_LT(close, 0.6 * frames);
 }
 
 TEST(Motion, AllSequencesStayInTheFieldOfViewAndTheRoom) {
@@ -154,7 +182,7 @@ TEST(Motion, Sequence2WalksAtWalkingSpeedWithGaitFollowingDistance) {
         std::remainder(poses[k].gait_phase - poses[k - 1].gait_phase, 2.0 * std::numbers::pi);
     EXPECT_NEAR(dphase, step * std::numbers::pi / 0.7, 1e-6);
     EXPECT_GE(poses[k].position.norm(), 0.58);
-    EXPECT_LE(poses[k].position.norm(), 4.02);
+    EXPECT_LE(poses[k].position.norm(), 4.52);
   }
   EXPECT_LT(max_speed, 1.45);
   EXPECT_GT(path / (t.frames * t.interval_s), 0.5);
@@ -165,7 +193,7 @@ TEST(Motion, Sequence2WalksAtWalkingSpeedWithGaitFollowingDistance) {
 // front of the sensor to the far centre, back to the nearest point, to the far left, along the back
 // to the far right, to the middle left and the middle right, in that order, in a room without
 // props (one at the view's edge may pull a turn inwards); 8.7% of the real frames lie nearer than
-// 0.8 m.
+// 0.8 m. Positions and distances in the authors' frame, as the real ones.
 TEST(Motion, Sequence2WalksTheRealPath) {
   int frames = 0, near = 0;
   for (uint64_t seed = 1; seed <= 8; ++seed) {
@@ -182,12 +210,13 @@ TEST(Motion, Sequence2WalksTheRealPath) {
         {"middle right", [&](const auto& p) { return p.norm() < 2.3 && deg(p) < -8.0; }},
     };
     SCOPED_TRACE(testing::Message() << "seed " << seed);
-    EXPECT_LT(poses[0].position.norm(), 0.8);
-    EXPECT_LT(std::abs(deg(poses[0].position)), 25.0);
+    EXPECT_LT(AuthorsDistance(poses[0].position), 0.8);
+    EXPECT_LT(std::abs(deg(InAuthorsFrame(poses[0].position))), 25.0);
     size_t reached = 0;
     for (const BodyPose& pose : poses) {
-      if (reached < turns.size() && turns[reached].second(pose.position)) ++reached;
-      near += pose.position.norm() < 0.8;
+      const Eigen::Vector2d q = InAuthorsFrame(pose.position);
+      if (reached < turns.size() && turns[reached].second(q)) ++reached;
+      near += q.norm() < 0.8;
       ++frames;
     }
     EXPECT_EQ(reached, turns.size())
@@ -197,7 +226,8 @@ TEST(Motion, Sequence2WalksTheRealPath) {
   EXPECT_LT(near, 0.13 * frames);
 }
 
-// The real walkers of sequence 2 walk at about half their speed nearer than 0.8 m.
+// The real walkers of sequence 2 walk at about half their speed nearer than 0.8 m to the
+// authors' origin.
 TEST(Motion, Sequence2SlowsDownNearTheSensor) {
   double near = 0.0, far = 0.0;
   int near_steps = 0, far_steps = 0;
@@ -207,8 +237,9 @@ TEST(Motion, Sequence2SlowsDownNearTheSensor) {
     const auto poses = PlanSrlSequence(2, t, LevelView(1.2), TestRoom(seed), rng);
     for (size_t k = 1; k < poses.size(); ++k) {
       const double v = (poses[k].position - poses[k - 1].position).norm() / t.interval_s;
-      const double d = std::max(poses[k].position.norm(), poses[k - 1].position.norm());
-      const double d0 = std::min(poses[k].position.norm(), poses[k - 1].position.norm());
+      const double a = AuthorsDistance(poses[k].position);
+      const double b = AuthorsDistance(poses[k - 1].position);
+      const double d = std::max(a, b), d0 = std::min(a, b);
       if (v < 0.3) continue;  // turning on the spot or pausing
       if (d < 0.8) near += v, ++near_steps;
       if (d0 > 1.5) far += v, ++far_steps;
