@@ -40,9 +40,10 @@ for view in rgb depth cloud; do
   "$tessera" render-frame --project "$out/demo.db" --recording "$home" --frame 20 --view "$view" \
     --out "$out/frame_$view.png"
 done
-# The feature cache is keyed by the dataset's content, so a rerun on the same data reuses it.
+# The feature cache is keyed by the dataset's content, so a rerun on the same data reuses it. The
+# twin's distances are the sensor's; the paper's d > 0.8 m is 1.2 m from it (docs/evaluation.md).
 "$tessera" evaluate --project "$out/demo.db" --dataset "$out/demo.h5" --cache "$out/cache" \
-  --grid demo --rounds 2 --name demo
+  --grid demo --rounds 2 --far-distance 1.2 --name demo
 "$tessera" report --project "$out/demo.db" demo --out "$out/report"
 "$tessera" train --dataset "$out/demo.h5" --attribute long_sleeves --cache "$out/cache" \
   --out "$out/demo.json" -q

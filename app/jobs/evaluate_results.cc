@@ -193,7 +193,7 @@ json ResultsJson(const ResultsInput& in) {
                          {"method", c.method},
                          {"features", c.features},
                          {"subset", SubsetKey(c.subset)},
-                         {"subset_name", SubsetName(c.subset)}});
+                         {"subset_name", SubsetName(c.subset, options.protocol.far_distance)}});
   }
   json attributes = json::object();
   const DatasetContents& contents = in.data.dataset().contents();

@@ -111,12 +111,10 @@ namespace {
 
 // The far column names its threshold, which `--far-distance` moves (docs/evaluation.md, The far
 // subset's distance).
-std::string Fig4SubsetName(const Experiment& e, Subset s) {
+double FarDistance(const Experiment& e) {
   const auto far = e.results.find("far_distance");
-  if (s != Subset::kFar || far == e.results.end() || !far->is_number()) return SubsetName(s);
-  char name[32];
-  std::snprintf(name, sizeof name, "d>%gm", far->get<double>());
-  return name;
+  return far != e.results.end() && far->is_number() ? far->get<double>()
+                                                    : ProtocolOptions{}.far_distance;
 }
 
 }  // namespace
@@ -130,7 +128,7 @@ json Fig4Json(const Experiment& e) {
       {"hog/", "HOG"}, {"ours/baseline/", "[1]"}, {"ours/ycbcr/", "Ours"}};
   json subsets = json::array();
   for (Subset s : kFig4Subsets)
-    subsets.push_back({{"key", SubsetKey(s)}, {"name", Fig4SubsetName(e, s)}});
+    subsets.push_back({{"key", SubsetKey(s)}, {"name", SubsetName(s, FarDistance(e))}});
   json methods = json::array();
   for (const Method& m : kMethods) methods.push_back({{"prefix", m.prefix}, {"label", m.label}});
   json tables = json::array();

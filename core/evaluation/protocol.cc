@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <stdexcept>
@@ -42,6 +43,13 @@ const char* SubsetName(Subset subset) {
       return "(1)-(3)";
   }
   return "?";
+}
+
+std::string SubsetName(Subset subset, double far_distance) {
+  if (subset != Subset::kFar) return SubsetName(subset);
+  char name[32];
+  std::snprintf(name, sizeof name, "d>%gm", far_distance);
+  return name;
 }
 
 const char* SubsetKey(Subset subset) {

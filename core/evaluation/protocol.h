@@ -43,6 +43,8 @@ inline constexpr std::array<Subset, 6> kAllSubsets = {
 inline constexpr std::array<Subset, 4> kFig4Subsets = {
     Subset::kFullSequence1, Subset::kFullSequences1To3, Subset::kSequences1To4, Subset::kFar};
 const char* SubsetName(Subset subset);  // "(1)", "(1)-(3)", "(1)-(4)", "d>0.8m"
+// The same, the far subset with its threshold: "d>1.2m" for 1.2.
+std::string SubsetName(Subset subset, double far_distance);
 // "seq1", "seq1-3", "seq1-4", "far", "full-seq1", "full-seq1-3"
 const char* SubsetKey(Subset subset);
 Subset SubsetFromKey(const std::string& key);  // throws std::invalid_argument

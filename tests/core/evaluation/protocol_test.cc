@@ -118,6 +118,11 @@ TEST(Protocol, SubsetsSelectSequencesAndTheFarSideOnlyForTesting) {
   EXPECT_FALSE(ScoredOnTheFullTestSet(Subset::kSequence1));
   EXPECT_EQ(SubsetFromKey("full-seq1"), Subset::kFullSequence1);
   EXPECT_THROW(SubsetFromKey("seq5"), std::invalid_argument);
+  // A far subset at another distance says so (docs/evaluation.md, The far subset's distance).
+  EXPECT_FALSE(InTestSubset(Subset::kFar, far, 1.6));
+  EXPECT_EQ(SubsetName(Subset::kFar, 1.2), "d>1.2m");
+  EXPECT_EQ(SubsetName(Subset::kFar, 0.8), SubsetName(Subset::kFar));
+  EXPECT_EQ(SubsetName(Subset::kSequence1, 1.2), "(1)");
 }
 
 TEST(Protocol, CountsGiveAccuracyBalancedAccuracyAndF1) {
