@@ -148,8 +148,12 @@ def print_origin(frames):
         print(f"sensor {0.1 * i:.1f} m behind the origin: {100 * out:4.1f}% of the frames of"
               f" sequences 2-4 outside its view, {100 * near:4.1f}% nearer than"
               f" {KINECT2_NEAREST} m")
-    offset = next(0.025 * i for i in range(40) if max(outside_share(frames, 0.025 * i)) < 0.01)
-    print(f"both below 1% from {offset:.3f} m behind the origin")
+    offset = next((0.025 * i for i in range(40) if max(outside_share(frames, 0.025 * i)) < 0.01),
+                  None)
+    if offset is None:
+        print("both below 1% nowhere within 1 m behind the origin")
+    else:
+        print(f"both below 1% from {offset:.3f} m behind the origin")
     return offset
 
 
@@ -172,6 +176,9 @@ def print_close_up_legs(frames, offset):
         last_near = max(f for f in order if f < leave and d[f] < 1.0)
         farthest = max((f for f in order if leave <= f <= back), key=lambda f: d[f])
         legs.append((arrive, last_near, farthest, back, d[farthest]))
+    if len(starts) < 2 or not legs:
+        print("sequence 4 from the sensor: too few recordings seen from their start")
+        return
     m, lo, hi = quartiles(starts)
     print(f"sequence 4 from the sensor: {len(starts)} recordings seen from their start at"
           f" {m:.2f} m (quartiles {lo:.2f}-{hi:.2f})")
@@ -207,7 +214,7 @@ def main():
         if len(walks_of(sequence)) >= 2:
             print_orientations(frames, orientations, sequence)
     offset = print_origin(frames)
-    if len(walks_of(4)) >= 2:
+    if offset is not None and len(walks_of(4)) >= 2:
         print_close_up_legs(frames, offset)
 
 
