@@ -111,7 +111,10 @@ TEST(RecordingSceneTest, GroundTruthAgreesWithTheMaskAndTheBody) {
   EXPECT_GT(checked, 12);
 }
 
-TEST(RecordingSceneTest, SequenceOneTurnsClockwiseAtAboutTwoAndAHalfMetres) {
+// Where the real subjects stood: 2.04-2.63 m from the SRL authors' origin, 0.4 m ahead of the
+// sensor (docs/accuracy.md, The origin of the authors' positions); the visible points' centroid
+// lies about 0.1 m nearer than the body's centre.
+TEST(RecordingSceneTest, SequenceOneTurnsClockwiseWhereTheRealSubjectsStood) {
   const auto persons = TwoPersons();
   const SynthConfig config = SequenceConfig();
   const RecordingScene scene(PlanRecordings(config, persons, 3)[0], persons, config);
@@ -119,7 +122,8 @@ TEST(RecordingSceneTest, SequenceOneTurnsClockwiseAtAboutTwoAndAHalfMetres) {
   for (int i = 0; i < scene.Frames(); ++i) {
     const SynthFrame frame = scene.Render(i);
     ASSERT_EQ(frame.persons.size(), 1u);
-    EXPECT_NEAR(*frame.persons[0].distance, 2.5, 0.35);
+    EXPECT_GT(*frame.persons[0].distance, 2.25);
+    EXPECT_LT(*frame.persons[0].distance, 3.05);
     if (previous) {
       double step = *frame.persons[0].orientation_deg - *previous;
       step = std::remainder(step, 360.0);
@@ -131,7 +135,7 @@ TEST(RecordingSceneTest, SequenceOneTurnsClockwiseAtAboutTwoAndAHalfMetres) {
 
 // The realism check: a standing person at 2.5 m seen by the Kinect v2 preset gives about
 // as many points as the real SRL test cloud, a person seen from the front (its widths: 0.54 m at
-// the arms, 0.18 m at the head). Sequence 1 stands at 2.3-2.7 m: counts are scaled to 2.5 m by the
+// the arms, 0.18 m at the head). Sequence 1 stands at 2.4-3.0 m: counts are scaled to 2.5 m by the
 // square of the distance. (The real cloud's points per height slab suggest it was nearer, about
 // 2.2 m, which is why the synthetic count is some 20% lower.)
 TEST(RecordingSceneTest, StandingPersonPointCountMatchesTheRealSrlCloud) {
