@@ -3,8 +3,7 @@
 # authors' per-frame results the figures the generator's sequence-2 plan rests on (core/synth/
 # motion.cc): the recordings' length, the share of frames nearer than 0.8 m, the path's turns, the
 # origin of the positions and sequence 4's legs; and a file that is not such a table is refused with
-# one line. Exit 77 (skipped) without
-# ../shared/realdata.
+# one line. Exit 77 (skipped) without ../shared/realdata.
 # usage: check_srl_walks.sh SOURCE_DIR
 set -euo pipefail
 source "$(dirname "$(readlink -f "$0")")/srl_results_checks.sh"
