@@ -14,11 +14,10 @@ Usage: colour_by_sequence.py DATASET.h5
 """
 
 import argparse
-import os
-import sys
 
-import h5py
 import numpy as np
+
+from dataset_file import fail, luma, open_dataset
 
 MIN_POINTS = 50
 BAND = 0.2  # m of height
@@ -32,28 +31,11 @@ CHANNELS = {
 }
 
 
-def fail(message):
-    print(f"colour_by_sequence.py: {message}", file=sys.stderr)
-    sys.exit(1)
-
-
-def luma(rgb):
-    return 0.299 * rgb[:, 0] + 0.587 * rgb[:, 1] + 0.114 * rgb[:, 2]
-
-
 def read_means(dataset_file):
     """Per sample: person code, sequence, orientation, gender label, the cloud's mean of each
     channel, and its mean Y' per height band (NaN where the band has few points)."""
-    if not os.path.isfile(dataset_file):
-        fail(f"{dataset_file}: no such file")
-    try:
-        f = h5py.File(dataset_file, "r")
-    except OSError as e:
-        fail(f"{dataset_file}: not an HDF5 file ({e})")
-    with f:
-        for name in ("clouds/offsets", "samples/sequence", "labels/gender"):
-            if name not in f:
-                fail(f"{dataset_file}: not a Tessera dataset with a gender label (no /{name})")
+    with open_dataset(dataset_file, ("clouds/offsets", "samples/sequence", "labels/gender"),
+                      "a Tessera dataset with a gender label") as f:
         offsets = f["clouds/offsets"][:]
         rgb = f["clouds/rgb"]
         xyz = f["clouds/xyz"]

@@ -12,11 +12,10 @@ Usage: pattern_contrast.py DATASET.h5 PERSONS.json
 
 import argparse
 import json
-import os
-import sys
 
-import h5py
 import numpy as np
+
+from dataset_file import fail, luma, open_dataset
 
 # Heights as shares of the crop's highest point: chest to waist, and mid-thigh to knee; only
 # points within HALF_WIDTH of the cloud's median y, so that arms and skin stay out.
@@ -24,11 +23,6 @@ BANDS = {"torso": (0.55, 0.72), "thighs": (0.30, 0.42)}
 HALF_WIDTH = 0.08
 DISTANCES = [(0.0, 1.2), (1.2, 2.0), (2.0, 3.0), (3.0, 9.0)]
 MIN_POINTS = 30
-
-
-def fail(message):
-    print(f"pattern_contrast.py: {message}", file=sys.stderr)
-    sys.exit(1)
 
 
 def visible_patterns(persons_file):
@@ -49,15 +43,7 @@ def visible_patterns(persons_file):
 
 def luma_spreads(dataset_file):
     """Per sample: person code, distance, and the luma spread in each band (NaN if few points)."""
-    if not os.path.isfile(dataset_file):
-        fail(f"{dataset_file}: no such file")
-    try:
-        f = h5py.File(dataset_file, "r")
-    except OSError as e:
-        fail(f"{dataset_file}: not an HDF5 file ({e})")
-    with f:
-        if "clouds" not in f or "samples" not in f:
-            fail(f"{dataset_file}: not a Tessera dataset (no /clouds or /samples)")
+    with open_dataset(dataset_file, ("clouds", "samples")) as f:
         offsets = f["clouds/offsets"][:]
         xyz = f["clouds/xyz"]
         rgb = f["clouds/rgb"]
@@ -71,12 +57,12 @@ def luma_spreads(dataset_file):
             z = points[:, 2]
             middle = np.abs(points[:, 1] - np.median(points[:, 1])) < HALF_WIDTH
             c = rgb[offsets[i]:offsets[i + 1]].astype(np.float64)
-            luma = 0.299 * c[:, 0] + 0.587 * c[:, 1] + 0.114 * c[:, 2]
+            y = luma(c)
             top = z.max()
             for band, (lo, hi) in BANDS.items():
                 inside = middle & (z >= lo * top) & (z < hi * top)
                 if inside.sum() >= MIN_POINTS:
-                    spreads[band][i] = luma[inside].std()
+                    spreads[band][i] = y[inside].std()
     return codes, distance, spreads
 
 
