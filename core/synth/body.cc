@@ -105,6 +105,8 @@ Dims MakeDims(const PersonSpec& person) {
   d.r_knee = 0.052 * k;
   d.r_calf = 0.056 * k * std::sqrt(hip_width / 0.35);
   d.r_ankle = 0.034 * k;
+  d.feet_apart = std::clamp(person.stance.feet_apart, 0.0, 0.5);
+  d.toe_out = person.stance.toe_out;
   return d;
 }
 
@@ -132,6 +134,34 @@ double SeatedThighAngle(const Dims& d, double hip_z) {
   const double excess = hip_z - d.foot_h - d.shin;
   if (excess <= 0.0) return Deg(90.0);
   return std::max(Deg(90.0) - std::asin(std::min(1.0, excess / d.thigh)), Deg(70.0));
+}
+
+// Standing (`stand` 1; walking 0), each leg swings about its hip so that the feet lie as the
+// person's stance and the pose place them, turned out; the body then sinks until the lower foot
+// is on the floor again (swung legs reach less far down).
+void PlaceFeet(const Dims& d, const BodyPose& pose, double stand, Skeleton& s) {
+  if (stand <= 0.0) return;
+  std::array<double, 2> rise{};
+  for (size_t i = 0; i < 2; ++i) {
+    const double side = i == 0 ? 1.0 : -1.0;
+    const double half = 0.5 * std::max(d.feet_apart + pose.stance_change, 0.0);
+    const Eigen::Vector3d shift(0.5 * side * pose.stagger, side * (half - d.hip_y), 0.0);
+    const Eigen::Vector3d leg = s.ankle[i] - s.hip[i];
+    const Eigen::Vector3d wanted = leg + stand * shift;
+    const Eigen::Matrix3d swing = Eigen::Quaterniond::FromTwoVectors(leg, wanted).matrix();
+    s.knee[i] = s.hip[i] + swing * (s.knee[i] - s.hip[i]);
+    const double before = s.ankle[i].z();
+    s.ankle[i] = s.hip[i] + swing * leg;
+    rise[i] = s.ankle[i].z() - before;
+    s.foot_yaw[i] = side * stand * d.toe_out;
+  }
+  const Eigen::Vector3d down(0.0, 0.0, std::min(rise[0], rise[1]));
+  s.pelvis -= down;
+  for (size_t i = 0; i < 2; ++i) {
+    s.hip[i] -= down;
+    s.knee[i] -= down;
+    s.ankle[i] -= down;
+  }
 }
 
 void PoseLegs(const Dims& d, const BodyPose& pose, Skeleton& s) {
@@ -167,6 +197,7 @@ void PoseLegs(const Dims& d, const BodyPose& pose, Skeleton& s) {
     const double shin_angle = drop < d.shin ? std::acos(std::max(drop, 0.0) / d.shin) : 0.0;
     s.ankle[i] = s.knee[i] + d.shin * SagittalDir(shin_angle);
   }
+  if (sit <= 0.0) PlaceFeet(d, pose, 1.0 - std::min(stride, 1.0), s);
 }
 
 // Arms hang slightly away from the body so that the hands clear the hips (and a jacket).

@@ -19,11 +19,15 @@ struct BodyPose {
   double heading_rad = 0.0;
   double gait_phase = 0.0;  // radians; one stride cycle is 2 pi
   double stride = 0.0;      // 0 standing .. 1 normal walk (scales leg and arm swing)
-  double sit = 0.0;         // 0 standing .. 1 seated (hips at `seat_height`)
+  // Standing, the feet are placed as the person's Stance puts them, changed by these: wider by
+  // `stance_change` and the left foot ahead of the right by `stagger` (metres; re-planted feet).
+  double stance_change = 0.0;
+  double stagger = 0.0;
+  double sit = 0.0;  // 0 standing .. 1 seated (hips at `seat_height`)
   double seat_height = 0.45;
   double bend = 0.0;  // forward torso pitch, radians (picking something up)
   Gesture gesture = Gesture::kNone;
-  bool gesture_right = true;  // which hand gestures
+  bool gesture_right = true;   // which hand gestures
   double gesture_phase = 0.0;  // radians, for waving
 };
 
@@ -34,9 +38,9 @@ struct BodyHand {
 
 // A posed, dressed person as primitives, with the landmarks the ground truth needs.
 struct BodyModel {
-  PrimitiveList primitives;  // all carry `instance`
-  Eigen::Vector3d head_top;  // highest point of the head (hair and hat included)
-  Eigen::Vector3d centroid;  // volume-weighted centre of the body
+  PrimitiveList primitives;     // all carry `instance`
+  Eigen::Vector3d head_top;     // highest point of the head (hair and hat included)
+  Eigen::Vector3d centroid;     // volume-weighted centre of the body
   std::vector<BodyHand> hands;  // left then right
 };
 

@@ -219,10 +219,11 @@ void AddLegs(const PersonSpec& person, const Dims& d, const Skeleton& s, Primiti
     AddCoveredChain(c, cover, a.bottom, loose, a.skin, out);
     // Shoes stay flat: on the floor when the ankle is at its standing height.
     const double shoe_h = 0.75 * d.foot_h;
+    const Eigen::Matrix3d yaw = RotZ(s.foot_yaw[i]);
     const Eigen::Vector3d centre =
-        s.ankle[i] + Eigen::Vector3d(0.28 * d.foot_len, 0.0, 0.5 * shoe_h - d.foot_h);
+        s.ankle[i] + yaw * Eigen::Vector3d(0.28 * d.foot_len, 0.0, 0.5 * shoe_h - d.foot_h);
     const Eigen::Vector3d half(0.5 * d.foot_len + 0.01, 0.5 * d.foot_w + 0.005, 0.5 * shoe_h);
-    out.push_back(MakeBox(centre, half, Eigen::Matrix3d::Identity(), a.shoes, Part::kFoot));
+    out.push_back(MakeBox(centre, half, yaw, a.shoes, Part::kFoot));
   }
 }
 

@@ -71,6 +71,7 @@ struct Dims {
   double hip_y = 0.09, hip_z = 0.93;  // hip joint centre, standing
   double thigh = 0.43, shin = 0.43, foot_h = 0.07, foot_len = 0.26, foot_w = 0.1;
   double r_thigh = 0.09, r_knee = 0.052, r_calf = 0.056, r_ankle = 0.035;
+  double feet_apart = 0.17, toe_out = 0.12;  // the person's Stance
 };
 Dims MakeDims(const PersonSpec& person);
 
@@ -82,6 +83,7 @@ struct Skeleton {
   double hip_z0 = 0.93;  // standing hip height: torso points are given at standing heights
   std::array<Eigen::Vector3d, 2> shoulder, elbow, wrist, hip, knee, ankle;
   std::array<Eigen::Vector3d, 2> hand_axis;  // wrist to fingertips, unit
+  std::array<double, 2> foot_yaw{0.0, 0.0};  // about z, positive turns the toes to the left
 
   // A point of the upright standing torso (head, chest, hair) moved with the pelvis and torso.
   Eigen::Vector3d Torso(const Eigen::Vector3d& standing) const {

@@ -116,6 +116,12 @@ std::vector<BodyPose> Sequence1(const SequenceTiming& t, const FloorView& fv, Rn
     BodyPose pose;
     const double dy = rng.Uniform(-0.01, 0.01);
     pose.position = p + V2(rng.Uniform(-0.01, 0.01), dy);
+    // Turning on the spot re-plants the feet: a little wider or narrower, one foot ahead
+    // (estimates; docs/accuracy.md, Stance).
+    const double wider = rng.Uniform(-0.03, 0.03);
+    pose.stance_change = wider;
+    const double ahead = rng.Uniform(-0.06, 0.06);
+    pose.stagger = ahead;
     // Clockwise seen from above: the counter-clockwise orientation decreases.
     pose.heading_rad = WrapAngle(FacingSensor(p) + start - Deg(45.0) * k);
     poses.push_back(pose);

@@ -20,6 +20,13 @@ struct BodyShape {
   double waist_circumference = 0.85;
 };
 
+// How a person stands still (a habit of the human, not of the clothes): the heel centres' distance
+// and each foot's turn outwards (docs/accuracy.md, Stance).
+struct Stance {
+  double feet_apart = 0.17;  // metres, heel centre to heel centre
+  double toe_out = 0.12;     // radians, each foot
+};
+
 enum class HairStyle { kBald, kShort, kMedium, kLong, kPonytail };
 enum class LowerGarment { kLongTrousers, kThreeQuarterTrousers, kShorts, kSkirt, kLongSkirt };
 enum class OuterLayer { kNone, kJacket, kCardigan };
@@ -62,6 +69,7 @@ struct PersonSpec {
   Sex sex = Sex::kFemale;
   int age = 25;
   BodyShape shape;
+  Stance stance;
   Appearance appearance;
   // True attributes, docs/design.md names (gender: 1 = male), 0 or 1: the ground truth.
   std::map<std::string, int> attributes;

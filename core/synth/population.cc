@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <numeric>
 #include <stdexcept>
 #include <utility>
@@ -19,6 +20,7 @@ enum Stream : uint64_t {
   kPersonStream = 2,
   kRepeatStream = 3,
   kPatternStream = 4,
+  kStanceStream = 5,
 };
 
 // The attributes that belong to the human rather than to the clothes: a second recording keeps
@@ -286,6 +288,18 @@ BodyShape DrawShape(const Anthropometry& a, int age, Sex sex, Rng& rng) {
   return s;
 }
 
+// Adults standing at ease place their heel centres 17 cm apart and turn their feet 14 degrees
+// apart (McIlroy and Maki 1997); the spreads over persons are estimates (docs/accuracy.md,
+// Stance). Children's stances shrink with their bodies.
+Stance DrawStance(int age, Sex sex, Rng& rng) {
+  Stance s;
+  const double apart = rng.Normal(0.17, 0.04);
+  s.feet_apart = std::clamp(apart, 0.05, 0.35) * GrowthFactor(age, sex);
+  const double toe_out = rng.Normal(7.0, 4.0);
+  s.toe_out = std::clamp(toe_out, -5.0, 20.0) * std::numbers::pi / 180.0;
+  return s;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Hair: lengths are metres below the head top at the back; the shoulders are ~0.28 m down.
 
@@ -317,6 +331,7 @@ struct Subject {
   Sex sex = Sex::kFemale;
   int age = 25;
   BodyShape shape;
+  Stance stance;
   Material skin, hair;
   double skin_tone = 1.0;
   Hair hair_style;
@@ -362,6 +377,9 @@ Subject DrawSubject(const PopulationOptions& o, int number, uint64_t seed) {
   s.hair_style = DrawHair(long_hair, s.medium_hair, s.sex, s.age, rng);
   s.hair = DrawHairColour(s.age, o.black_hair, rng);
   s.glasses = rng.Bernoulli(o.glasses[male ? 1 : 0]);
+  // A stream of its own, so that the draws above stay those of populations drawn before stances.
+  Rng stance_rng(SeedFor(seed, {kStanceStream, static_cast<uint64_t>(number)}));
+  s.stance = DrawStance(s.age, s.sex, stance_rng);
   return s;
 }
 
@@ -576,6 +594,7 @@ PersonSpec DrawPerson(const PopulationOptions& o, const Subject& s, bool repeat,
   p.sex = s.sex;
   p.age = s.age;
   p.shape = s.shape;
+  p.stance = s.stance;
   Appearance& a = p.appearance;
   a.skin = s.skin;
   a.skin_tone = s.skin_tone;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <sstream>
 
 #include "core/labels/label_rule.h"
@@ -99,6 +100,8 @@ nlohmann::json PersonJson(const synth::PersonSpec& p) {
                          {"chest_depth", p.shape.chest_depth},
                          {"chest_circumference", p.shape.chest_circumference},
                          {"waist_circumference", p.shape.waist_circumference}};
+  const nlohmann::json stance = {{"feet_apart", p.stance.feet_apart},
+                                 {"toe_out_deg", p.stance.toe_out * 180.0 / std::numbers::pi}};
   nlohmann::json look = {{"hair_style", HairName(a.hair_style)},
                          {"hair_length", a.hair_length},
                          {"sleeve_length", a.sleeve_length},
@@ -124,6 +127,7 @@ nlohmann::json PersonJson(const synth::PersonSpec& p) {
           {"sex", SexName(p.sex)},
           {"age", p.age},
           {"body", body},
+          {"stance", stance},
           {"appearance", look},
           {"attributes", p.attributes},
           {"ambiguous", p.ambiguous}};

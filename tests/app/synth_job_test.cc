@@ -78,6 +78,16 @@ TEST(SynthJobTest, TinyWritesRecordingsVotesAndTheSrlLayout) {
   EXPECT_EQ(votes.size(), 1u + 3u * 4u * 5u);
   const auto manifest = nlohmann::json::parse(testing::ReadFileBytes(dir / "out" / "synth.json"));
   EXPECT_EQ(manifest["frames"], result.frames);
+  // Each person's stance (schemas/synth_output.md), within its drawn range.
+  const auto persons =
+      nlohmann::json::parse(testing::ReadFileBytes(dir / "out" / "persons.json"))["persons"];
+  ASSERT_EQ(persons.size(), 4u);
+  for (const auto& p : persons) {
+    EXPECT_GT(p["stance"]["feet_apart"].get<double>(), 0.0) << p["code"];
+    EXPECT_LE(p["stance"]["feet_apart"].get<double>(), 0.35) << p["code"];
+    EXPECT_GE(p["stance"]["toe_out_deg"].get<double>(), -5.0) << p["code"];
+    EXPECT_LE(p["stance"]["toe_out_deg"].get<double>(), 20.0) << p["code"];
+  }
 
   // Every recording imports, with the frames and persons the generator says it wrote.
   ProjectDatabase::Create(dir / "p.db");

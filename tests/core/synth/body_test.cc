@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 namespace tessera::synth {
 namespace {
@@ -134,6 +135,47 @@ TEST(Body, WalkingKeepsAFootOnTheFloor) {
     max_lift = std::max(max_lift, top);
   }
   EXPECT_GT(max_lift, 0.02);  // the swing foot leaves the floor
+}
+
+std::vector<const Primitive*> Feet(const PrimitiveList& prims) {
+  std::vector<const Primitive*> feet;
+  for (const Primitive& q : prims) {
+    if (q.part == Part::kFoot) feet.push_back(&q);
+  }
+  return feet;
+}
+
+// Standing, the feet lie as the person's stance and the pose's re-planting put them, turned out,
+// on the floor; walking, the gait places them.
+TEST(Body, StandingFeetFollowTheStance) {
+  PersonSpec p = Person(Sex::kMale);
+  p.stance = {0.26, 10.0 * std::numbers::pi / 180.0};
+  BodyPose pose;
+  pose.stance_change = -0.02;
+  pose.stagger = 0.08;
+  const BodyModel b = BuildBody(p, pose, 1);
+  const auto feet = Feet(b.primitives);
+  ASSERT_EQ(feet.size(), 2u);
+  const Primitive& left = *feet[0];
+  const Primitive& right = *feet[1];
+  EXPECT_NEAR(std::atan2(left.rotation(1, 0), left.rotation(0, 0)), p.stance.toe_out, 1e-9);
+  EXPECT_NEAR(std::atan2(right.rotation(1, 0), right.rotation(0, 0)), -p.stance.toe_out, 1e-9);
+  // A foot's centre lies ahead of its ankle along the turned foot.
+  const double ahead = 0.28 * 0.15 * p.shape.stature;
+  const double toes_out = 2.0 * ahead * std::sin(p.stance.toe_out);
+  EXPECT_NEAR(left.centre.y() - right.centre.y(), 0.24 + toes_out, 0.002);
+  EXPECT_NEAR(left.centre.x() - right.centre.x(), 0.08, 0.002);
+  EXPECT_NEAR(MinZ(b.primitives, Part::kFoot), 0.0, 1e-4);
+  for (const Primitive& q : b.primitives) EXPECT_GE(Bounds(q).min().z(), -1e-6);
+
+  pose.stride = 1.0;
+  pose.gait_phase = std::numbers::pi / 2.0;
+  PersonSpec narrow = p;
+  narrow.stance.feet_apart = 0.08;
+  const auto walking = Feet(BuildBody(p, pose, 1).primitives);
+  const auto walking_narrow = Feet(BuildBody(narrow, pose, 1).primitives);
+  EXPECT_NEAR(walking[0]->centre.y(), walking_narrow[0]->centre.y(), 1e-12);
+  EXPECT_NEAR(std::atan2(walking[0]->rotation(1, 0), walking[0]->rotation(0, 0)), 0.0, 1e-12);
 }
 
 TEST(Body, ShouldersAgainstHipsDifferBySex) {

@@ -66,7 +66,11 @@ TEST(Motion, Sequence1TurnsClockwiseIn45DegreeStepsAt2_5m) {
       EXPECT_LE(d, 2.65);
       EXPECT_LT(std::abs(Bearing(poses[k].position)), 0.1);
       EXPECT_EQ(poses[k].stride, 0.0);
+      // Each turn re-plants the feet (docs/accuracy.md, Stance).
+      EXPECT_LE(std::abs(poses[k].stance_change), 0.03);
+      EXPECT_LE(std::abs(poses[k].stagger), 0.06);
       if (k == 0) continue;
+      EXPECT_NE(poses[k].stagger, poses[k - 1].stagger);
       EXPECT_NEAR(Wrap(poses[k].heading_rad - poses[k - 1].heading_rad), -std::numbers::pi / 4.0,
                   0.02);
     }

@@ -4,9 +4,11 @@
 
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace tessera::synth {
@@ -164,6 +166,8 @@ TEST(Population, SubjectRecordedTwiceKeepsBodyAndHair) {
     EXPECT_EQ(a.age, p.age);
     EXPECT_EQ(a.shape.stature, p.shape.stature);
     EXPECT_EQ(a.shape.hip_width, p.shape.hip_width);
+    EXPECT_EQ(a.stance.feet_apart, p.stance.feet_apart);
+    EXPECT_EQ(a.stance.toe_out, p.stance.toe_out);
     EXPECT_EQ(a.appearance.skin.albedo, p.appearance.skin.albedo);
     EXPECT_EQ(a.appearance.hair.albedo, p.appearance.hair.albedo);
     EXPECT_EQ(a.appearance.hair_style, p.appearance.hair_style);
@@ -436,6 +440,33 @@ TEST(Population, TopsAndTrousersComeTightRegularAndLoose) {
   EXPECT_NEAR(tight_trousers / n, 0.25, 0.02);
   EXPECT_NEAR(loose_trousers / n, 0.25, 0.02);
   EXPECT_NEAR(both_loose / n, 0.0625, 0.012);  // drawn apart
+}
+
+// Heel centres 17 cm apart (sd 4 cm) and each foot turned out 7 degrees (sd 4) at ease, for adults
+// (docs/accuracy.md, Stance).
+TEST(Population, StancesFollowQuietStanding) {
+  const auto persons = DrawPopulation(SrlOptions(4000, 4000), 29);
+  std::vector<double> apart, toe_out;
+  for (const auto& p : persons) {
+    ASSERT_GT(p.stance.feet_apart, 0.0);
+    ASSERT_LE(p.stance.feet_apart, 0.35);
+    if (p.age < 18) continue;
+    apart.push_back(p.stance.feet_apart);
+    toe_out.push_back(p.stance.toe_out * 180.0 / std::numbers::pi);
+  }
+  const auto mean_sd = [](const std::vector<double>& v) {
+    double m = 0.0, q = 0.0;
+    for (const double x : v) m += x / static_cast<double>(v.size());
+    for (const double x : v) q += (x - m) * (x - m) / static_cast<double>(v.size() - 1);
+    return std::pair(m, std::sqrt(q));
+  };
+  ASSERT_GT(apart.size(), 3500u);
+  const auto [apart_mean, apart_sd] = mean_sd(apart);
+  EXPECT_NEAR(apart_mean, 0.17, 0.003);
+  EXPECT_NEAR(apart_sd, 0.04, 0.003);
+  const auto [toe_mean, toe_sd] = mean_sd(toe_out);
+  EXPECT_NEAR(toe_mean, 7.0, 0.3);
+  EXPECT_NEAR(toe_sd, 4.0, 0.3);
 }
 
 bool SamePopulation(const std::vector<PersonSpec>& a, const std::vector<PersonSpec>& b) {
