@@ -172,8 +172,10 @@ TEST(Body, StandingFeetFollowTheStance) {
   pose.gait_phase = std::numbers::pi / 2.0;
   PersonSpec narrow = p;
   narrow.stance.feet_apart = 0.08;
-  const auto walking = Feet(BuildBody(p, pose, 1).primitives);
-  const auto walking_narrow = Feet(BuildBody(narrow, pose, 1).primitives);
+  const BodyModel walker = BuildBody(p, pose, 1);
+  const BodyModel narrow_walker = BuildBody(narrow, pose, 1);
+  const auto walking = Feet(walker.primitives);
+  const auto walking_narrow = Feet(narrow_walker.primitives);
   EXPECT_NEAR(walking[0]->centre.y(), walking_narrow[0]->centre.y(), 1e-12);
   EXPECT_NEAR(std::atan2(walking[0]->rotation(1, 0), walking[0]->rotation(0, 0)), 0.0, 1e-12);
 }
