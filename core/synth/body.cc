@@ -105,8 +105,8 @@ Dims MakeDims(const PersonSpec& person) {
   d.r_knee = 0.052 * k;
   d.r_calf = 0.056 * k * std::sqrt(hip_width / 0.35);
   d.r_ankle = 0.034 * k;
-  d.feet_apart = std::clamp(person.stance.feet_apart, 0.0, 0.5);
-  d.toe_out = person.stance.toe_out;
+  d.stance = person.stance;
+  d.stance.feet_apart = std::clamp(d.stance.feet_apart, 0.0, 0.5);
   return d;
 }
 
@@ -144,7 +144,7 @@ void PlaceFeet(const Dims& d, const BodyPose& pose, double stand, Skeleton& s) {
   std::array<double, 2> rise{};
   for (size_t i = 0; i < 2; ++i) {
     const double side = i == 0 ? 1.0 : -1.0;
-    const double half = 0.5 * std::max(d.feet_apart + pose.stance_change, 0.0);
+    const double half = 0.5 * std::max(d.stance.feet_apart + pose.stance_change, 0.0);
     const Eigen::Vector3d shift(0.5 * side * pose.stagger, side * (half - d.hip_y), 0.0);
     const Eigen::Vector3d leg = s.ankle[i] - s.hip[i];
     const Eigen::Vector3d wanted = leg + stand * shift;
@@ -153,7 +153,7 @@ void PlaceFeet(const Dims& d, const BodyPose& pose, double stand, Skeleton& s) {
     const double before = s.ankle[i].z();
     s.ankle[i] = s.hip[i] + swing * leg;
     rise[i] = s.ankle[i].z() - before;
-    s.foot_yaw[i] = side * stand * d.toe_out;
+    s.foot_yaw[i] = side * stand * d.stance.toe_out;
   }
   const Eigen::Vector3d down(0.0, 0.0, std::min(rise[0], rise[1]));
   s.pelvis -= down;

@@ -71,7 +71,7 @@ struct Dims {
   double hip_y = 0.09, hip_z = 0.93;  // hip joint centre, standing
   double thigh = 0.43, shin = 0.43, foot_h = 0.07, foot_len = 0.26, foot_w = 0.1;
   double r_thigh = 0.09, r_knee = 0.052, r_calf = 0.056, r_ankle = 0.035;
-  double feet_apart = 0.17, toe_out = 0.12;  // the person's Stance
+  Stance stance;  // the person's, feet_apart clamped
 };
 Dims MakeDims(const PersonSpec& person);
 
